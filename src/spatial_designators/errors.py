@@ -1,0 +1,177 @@
+"""The exceptions of spatial_designators.
+
+Every error the library raises on purpose derives from :class:`SpatialDesignatorError`, so a
+planner can catch one type. Subclasses are named after the condition, carry the offending values
+as attributes, and list the valid alternatives in their message where there are any.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Mapping
+
+
+class SpatialDesignatorError(Exception):
+    """Base class of every error raised by spatial_designators."""
+
+
+def closest_names(name: str, known: Iterable[str], n: int = 1) -> list[str]:
+    """Return up to ``n`` names of ``known`` that are spelled most like ``name``."""
+    return difflib.get_close_matches(str(name), [str(k) for k in known], n=n, cutoff=0.5)
+
+
+def _known_phrase(name: str, known: Iterable[str]) -> str:
+    known = sorted(str(k) for k in known)
+    suggestion = closest_names(name, known)
+    hint = f"; did you mean '{suggestion[0]}'?" if suggestion else ""
+    listed = ", ".join(known[:40]) + (", ..." if len(known) > 40 else "")
+    return f"{hint} known: {listed}" if listed else hint
+
+
+# --- input and syntax ------------------------------------------------------------------------
+
+
+class InvalidInputError(SpatialDesignatorError, ValueError):
+    """A value handed to the library is malformed (wrong type, NaN, out of range, ...)."""
+
+
+class UnknownNameError(InvalidInputError, KeyError):
+    """A name (key, relation, type, object, surface, ...) is not known.
+
+    Attributes:
+        kind: What sort of name it is, e.g. ``"relation"`` or ``"object type"``.
+        name: The unknown name as given.
+        known: The names that would have been accepted.
+    """
+
+    def __init__(self, kind: str, name: object, known: Iterable[str] = ()) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = tuple(sorted(str(k) for k in known))
+        super().__init__(f"unknown {kind} '{name}'{_known_phrase(str(name), self.known)}")
+
+    def __str__(self) -> str:  # KeyError would quote the message otherwise
+        return str(self.args[0])
+
+
+class SExpressionSyntaxError(InvalidInputError):
+    """S-expression text that cannot be read.
+
+    Attributes:
+        line: 1-based line of the offending character.
+        column: 1-based column of the offending character.
+        expected: What the reader expected there.
+        text: The text that was being read.
+    """
+
+    def __init__(self, message: str, *, line: int, column: int, expected: str, text: str) -> None:
+        self.line = line
+        self.column = column
+        self.expected = expected
+        self.text = text
+        super().__init__(f"line {line}, column {column}: {message} (expected {expected})")
+
+
+# --- logic engine ----------------------------------------------------------------------------
+
+
+class LogicError(SpatialDesignatorError):
+    """An error raised while solving a query in the rule base."""
+
+
+class UnknownPredicateError(LogicError, UnknownNameError):
+    """A goal calls a predicate that has neither clauses nor a built-in handler."""
+
+    def __init__(self, name: str, arity: int, known: Iterable[str] = ()) -> None:
+        self.arity = arity
+        UnknownNameError.__init__(self, "predicate", f"{name}/{arity}", known)
+
+
+class HostCallError(LogicError):
+    """A Python callable registered on a rule base raised while the engine called it."""
+
+
+# --- designators and resolution --------------------------------------------------------------
+
+
+class DesignatorError(SpatialDesignatorError):
+    """A designator cannot be built, referenced or extended."""
+
+
+class DesignatorResolutionError(DesignatorError):
+    """No candidate solution of a designator passed the validators.
+
+    Attributes:
+        description: The designator's description as text.
+        candidates: How many candidates the generators produced.
+        rejections: For each validator name, how many candidates it rejected.
+        reason: A short human explanation of why the stream ended.
+    """
+
+    def __init__(
+        self,
+        description: str,
+        candidates: int,
+        rejections: Mapping[str, int],
+        reason: str,
+    ) -> None:
+        self.description = description
+        self.candidates = candidates
+        self.rejections = dict(rejections)
+        self.reason = reason
+        per_validator = ", ".join(f"{k}: {v}" for k, v in sorted(self.rejections.items()))
+        super().__init__(
+            f"unable to resolve designator {description}: {reason}; "
+            f"{candidates} candidate(s) generated; rejections by validator: "
+            f"{per_validator or 'none'}"
+        )
+
+
+# --- costmaps --------------------------------------------------------------------------------
+
+
+class CostmapError(SpatialDesignatorError):
+    """A costmap cannot be built or sampled."""
+
+
+class NoCostFunctionsError(CostmapError):
+    """A costmap was asked for its matrix before any cost function was registered."""
+
+
+class InvalidDistributionError(CostmapError):
+    """The product of a costmap's functions is zero everywhere (or not finite).
+
+    Attributes:
+        function_names: The names of the functions whose product vanished.
+    """
+
+    def __init__(self, message: str, function_names: Iterable[str] = ()) -> None:
+        self.function_names = tuple(str(n) for n in function_names)
+        super().__init__(message)
+
+
+# --- world, scenes, robot --------------------------------------------------------------------
+
+
+class WorldError(SpatialDesignatorError):
+    """A projection-world operation failed (closed world, duplicate name, ...)."""
+
+
+class ModelLoadError(WorldError):
+    """A URDF or mesh file does not exist, does not parse, or names an unresolvable package."""
+
+
+class SceneFileError(InvalidInputError):
+    """A scene file is malformed; the message names the offending field.
+
+    Attributes:
+        field: The JSON path of the offending field, e.g. ``"objects[2].type"``.
+    """
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        super().__init__(f"{field}: {message}")
+
+
+class KinematicsError(SpatialDesignatorError):
+    """A robot model cannot be loaded or a kinematic query is malformed."""

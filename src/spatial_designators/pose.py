@@ -1,0 +1,212 @@
+"""Poses and small frame helpers.
+
+Conventions: metres and radians; ROS REP-103 frames (x forward, y left, z up); quaternions as
+``(x, y, z, w)`` like pybullet. A :class:`Pose` is a frozen value: position in metres and a unit
+quaternion, both expressed in the frame the caller names (``pose_in_world``, ``pose_in_surface``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InvalidInputError
+
+Quaternion = tuple[float, float, float, float]
+Vector3 = tuple[float, float, float]
+
+IDENTITY_QUATERNION: Quaternion = (0.0, 0.0, 0.0, 1.0)
+
+
+def _finite_tuple(values: Sequence[float], n: int, what: str) -> tuple[float, ...]:
+    try:
+        out = tuple(float(v) for v in values)
+    except (TypeError, ValueError) as e:
+        raise InvalidInputError(f"{what} must be {n} numbers, got {values!r}") from e
+    if len(out) != n:
+        raise InvalidInputError(f"{what} must be {n} numbers, got {len(out)}: {values!r}")
+    if not all(math.isfinite(v) for v in out):
+        raise InvalidInputError(f"{what} must be finite, got {values!r}")
+    return out
+
+
+def quaternion_from_yaw(yaw_rad: float) -> Quaternion:
+    """Return the unit quaternion ``(x, y, z, w)`` of a rotation by ``yaw_rad`` about +z."""
+    half = 0.5 * float(yaw_rad)
+    return (0.0, 0.0, math.sin(half), math.cos(half))
+
+
+def quaternion_from_axis_angle(axis: Sequence[float], angle_rad: float) -> Quaternion:
+    """Return the unit quaternion of a rotation by ``angle_rad`` about ``axis`` (any length)."""
+    a = np.asarray(_finite_tuple(axis, 3, "axis"))
+    norm = float(np.linalg.norm(a))
+    if norm == 0.0:
+        raise InvalidInputError("rotation axis must be non-zero")
+    s = math.sin(0.5 * angle_rad) / norm
+    return (float(a[0] * s), float(a[1] * s), float(a[2] * s), math.cos(0.5 * angle_rad))
+
+
+def yaw_from_quaternion(q: Sequence[float]) -> float:
+    """Return the rotation about +z (radians, in (-pi, pi]) of quaternion ``(x, y, z, w)``.
+
+    For a general rotation this is the yaw of its z-y-x Euler decomposition.
+    """
+    x, y, z, w = (float(v) for v in q)
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def quaternion_multiply(a: Sequence[float], b: Sequence[float]) -> Quaternion:
+    """Return the Hamilton product ``a * b`` of two ``(x, y, z, w)`` quaternions."""
+    ax, ay, az, aw = (float(v) for v in a)
+    bx, by, bz, bw = (float(v) for v in b)
+    return (
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    )
+
+
+def quaternion_conjugate(q: Sequence[float]) -> Quaternion:
+    """Return the conjugate (the inverse of a unit quaternion)."""
+    x, y, z, w = (float(v) for v in q)
+    return (-x, -y, -z, w)
+
+
+def rotation_matrix(q: Sequence[float]) -> np.ndarray:
+    """Return the 3x3 rotation matrix of the unit quaternion ``(x, y, z, w)``."""
+    x, y, z, w = (float(v) for v in q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def quaternion_from_matrix(m: np.ndarray) -> Quaternion:
+    """Return the unit quaternion ``(x, y, z, w)`` (w >= 0) of a 3x3 rotation matrix."""
+    m = np.asarray(m, dtype=float)
+    trace = m[0, 0] + m[1, 1] + m[2, 2]
+    if trace > 0:
+        s = 2.0 * math.sqrt(trace + 1.0)
+        q = ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
+    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+        q = (0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s)
+    elif m[1, 1] > m[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
+        q = ((m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
+        q = ((m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s)
+    if q[3] < 0:
+        q = (-q[0], -q[1], -q[2], -q[3])
+    n = math.sqrt(sum(v * v for v in q))
+    return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
+
+
+def normalize_angle(angle_rad: float) -> float:
+    """Wrap an angle to (-pi, pi]."""
+    a = math.fmod(float(angle_rad) + math.pi, 2.0 * math.pi)
+    if a <= 0.0:
+        a += 2.0 * math.pi
+    return a - math.pi
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A rigid transform: ``position`` in metres and unit ``orientation`` quaternion (x, y, z, w).
+
+    The frame is the one the caller's variable name says (``pose_in_world``). The quaternion is
+    normalised on construction; non-finite values raise :class:`InvalidInputError`.
+    """
+
+    position: Vector3 = (0.0, 0.0, 0.0)
+    orientation: Quaternion = IDENTITY_QUATERNION
+
+    def __post_init__(self) -> None:
+        position = _finite_tuple(self.position, 3, "position")
+        q = _finite_tuple(self.orientation, 4, "orientation")
+        norm = math.sqrt(sum(v * v for v in q))
+        if norm < 1e-9:
+            raise InvalidInputError(f"orientation must be a non-zero quaternion, got {q!r}")
+        object.__setattr__(self, "position", position)
+        object.__setattr__(self, "orientation", tuple(v / norm for v in q))
+
+    @classmethod
+    def from_xyz_yaw(cls, x: float, y: float, z: float = 0.0, yaw_rad: float = 0.0) -> Pose:
+        """Build a pose from a position (m) and a rotation ``yaw_rad`` about +z."""
+        return cls((x, y, z), quaternion_from_yaw(yaw_rad))
+
+    @classmethod
+    def from_matrix(cls, matrix: np.ndarray) -> Pose:
+        """Build a pose from a 4x4 homogeneous transform."""
+        m = np.asarray(matrix, dtype=float)
+        if m.shape != (4, 4):
+            raise InvalidInputError(f"expected a 4x4 matrix, got shape {m.shape}")
+        return cls(tuple(m[:3, 3]), quaternion_from_matrix(m[:3, :3]))
+
+    @property
+    def x(self) -> float:
+        """The x coordinate, m."""
+        return self.position[0]
+
+    @property
+    def y(self) -> float:
+        """The y coordinate, m."""
+        return self.position[1]
+
+    @property
+    def z(self) -> float:
+        """The z coordinate, m."""
+        return self.position[2]
+
+    @property
+    def yaw(self) -> float:
+        """The rotation about +z, radians in (-pi, pi]."""
+        return yaw_from_quaternion(self.orientation)
+
+    def matrix(self) -> np.ndarray:
+        """Return the 4x4 homogeneous transform."""
+        m = np.eye(4)
+        m[:3, :3] = rotation_matrix(self.orientation)
+        m[:3, 3] = self.position
+        return m
+
+    def inverse(self) -> Pose:
+        """Return the inverse transform."""
+        q_inv = quaternion_conjugate(self.orientation)
+        p = -rotation_matrix(q_inv) @ np.asarray(self.position)
+        return Pose(tuple(p), q_inv)
+
+    def __matmul__(self, other: Pose) -> Pose:
+        """Compose: ``a_in_world @ b_in_a`` gives ``b_in_world``."""
+        p = rotation_matrix(self.orientation) @ np.asarray(other.position) + self.position
+        return Pose(tuple(p), quaternion_multiply(self.orientation, other.orientation))
+
+    def transform_point(self, point: Sequence[float]) -> np.ndarray:
+        """Map a point (m) given in this pose's frame to the parent frame."""
+        p = np.asarray(_finite_tuple(point, 3, "point"))
+        return rotation_matrix(self.orientation) @ p + np.asarray(self.position)
+
+    def distance_to(self, other: Pose) -> float:
+        """Euclidean distance between the positions, m."""
+        return math.dist(self.position, other.position)
+
+    def angle_to(self, other: Pose) -> float:
+        """Rotation angle between the orientations, radians in [0, pi]."""
+        dot = abs(sum(a * b for a, b in zip(self.orientation, other.orientation, strict=True)))
+        return 2.0 * math.acos(min(1.0, dot))
+
+    def is_close(self, other: Pose, position_tol_m: float = 1e-6, angle_tol_rad: float = 1e-6) -> bool:
+        """Whether both poses agree within the tolerances."""
+        return self.distance_to(other) <= position_tol_m and self.angle_to(other) <= angle_tol_rad
+
+    def to_dict(self) -> dict[str, list[float]]:
+        """JSON-friendly form: ``{"position": [x, y, z], "orientation": [qx, qy, qz, qw]}``."""
+        return {"position": list(self.position), "orientation": list(self.orientation)}

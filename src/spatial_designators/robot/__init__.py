@@ -1,0 +1,1 @@
+"""The PR2 robot: model files, Pinocchio kinematics and IK, reachability and visibility."""
