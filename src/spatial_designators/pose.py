@@ -203,7 +203,9 @@ class Pose:
         dot = abs(sum(a * b for a, b in zip(self.orientation, other.orientation, strict=True)))
         return 2.0 * math.acos(min(1.0, dot))
 
-    def is_close(self, other: Pose, position_tol_m: float = 1e-6, angle_tol_rad: float = 1e-6) -> bool:
+    def is_close(
+        self, other: Pose, position_tol_m: float = 1e-6, angle_tol_rad: float = 1e-6
+    ) -> bool:
         """Whether both poses agree within the tolerances."""
         return self.distance_to(other) <= position_tol_m and self.angle_to(other) <= angle_tol_rad
 

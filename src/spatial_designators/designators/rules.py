@@ -1,0 +1,168 @@
+"""Designator predicates and the rule-based grounding generators.
+
+Installed into every :class:`~spatial_designators.designators.Resolver`'s rule base:
+
+* ``(desig-prop ?d (?key ?value))``: enumerates the properties of designator ``?d``;
+* ``(loc-desig? ?d)``, ``(obj-desig? ?d)``, ``(action-desig? ?d)``, ``(desig-equal ?a ?b)``;
+* ``(location-grounding ?d ?pose)`` clauses for ``(pose P)`` and ``(of OBJ)``, where ``P`` is
+  ``(x y z)`` or ``((x y z) (qx qy qz qw))`` and ``OBJ`` is an object designator with an
+  ``(at LOC)`` property (``LOC`` a location designator or a pose term);
+* the generators ``location-grounding`` (priority 10, also ``object-grounding`` and
+  ``action-grounding`` for the other kinds) and the validator ``location-grounding`` (priority
+  10) that accepts a candidate equal to a grounding (within 2.5 cm and 5 degrees) and
+  maybe-rejects others.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
+
+from ..errors import InvalidInputError
+from ..logic import RuleBase, Substitution, to_term, unify, walk
+from ..pose import Pose
+from .designator import Designator
+from .verdicts import Verdict
+
+if TYPE_CHECKING:
+    from .resolver import Resolver
+
+MODULE = "designators"
+
+#: Keys of location designators understood somewhere in the library (CRAM section 1).
+LOCATION_KEYS = (
+    "pose",
+    "of",
+    "location",
+    "name",
+    "type",
+)
+OBJECT_KEYS = ("name", "type", "at", "pose", "color", "part-of", "urdf-name")
+ACTION_KEYS = ("type", "to", "obj", "object", "location", "arm", "target")
+
+_GROUNDING_RULES = """
+(<- (location-grounding ?d ?pose)
+    (desig-prop ?d (pose ?p))
+    (py-fun pose-from-term ?p ?pose))
+(<- (location-grounding ?d ?pose)
+    (desig-prop ?d (of ?obj))
+    (obj-desig? ?obj)
+    (desig-prop ?obj (at ?loc))
+    (py-fun pose-from-term ?loc ?pose))
+(<- (location-grounding ?d ?pose) (desig-prop ?d (location ?loc)) (loc-desig? ?loc)
+    (py-fun pose-from-term ?loc ?pose))
+(<- (object-grounding ?d ?o) (fail))
+(<- (action-grounding ?d ?a) (fail))
+"""
+
+#: Poses closer than this are "equal" for the grounding validator (cram-reference 9.4).
+POSE_EQUAL_DISTANCE_M = 0.025
+POSE_EQUAL_ANGLE_RAD = math.radians(5.0)
+
+
+def pose_from_term(value: Any) -> Pose:
+    """Turn a pose-like value into a :class:`Pose`.
+
+    Accepts a :class:`Pose`, ``(x y z)``, ``((x y z) (qx qy qz qw))``, or a location designator
+    (it is referenced and must ground to one of those).
+
+    Raises:
+        InvalidInputError: the value is none of those forms, or holds non-finite numbers.
+    """
+    if isinstance(value, Designator):
+        value = value.reference()
+    if isinstance(value, Pose):
+        return value
+    if isinstance(value, tuple) and len(value) == 3 and all(_is_number(v) for v in value):
+        return Pose(value)
+    if (
+        isinstance(value, tuple)
+        and len(value) == 2
+        and isinstance(value[0], tuple)
+        and isinstance(value[1], tuple)
+    ):
+        return Pose(value[0], value[1])
+    raise InvalidInputError(f"not a pose: {value!r}; expected (x y z) or ((x y z) (qx qy qz qw))")
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _desig_prop(rb: RuleBase, args: tuple[Any, ...], subst: Substitution) -> Iterator[Substitution]:
+    if len(args) != 2:
+        return
+    designator = walk(args[0], subst)
+    if not isinstance(designator, Designator):
+        return
+    for key, value in designator.properties:
+        s = unify(args[1], (to_term(key), to_term(value)), subst)
+        if s is not None:
+            yield s
+
+
+def _kind_test(kind: str):
+    def test(rb: RuleBase, args: tuple[Any, ...], subst: Substitution) -> Iterator[Substitution]:
+        if len(args) == 1:
+            d = walk(args[0], subst)
+            if isinstance(d, Designator) and d.kind == kind:
+                yield subst
+
+    return test
+
+
+def _desig_equal(
+    rb: RuleBase, args: tuple[Any, ...], subst: Substitution
+) -> Iterator[Substitution]:
+    if len(args) == 2:
+        a, b = walk(args[0], subst), walk(args[1], subst)
+        if isinstance(a, Designator) and a.equal(b):
+            yield subst
+
+
+def grounding_solutions(rb: RuleBase, predicate: str, designator: Designator) -> Iterator[Any]:
+    """Lazily yield the solutions of ``(PREDICATE designator ?solution)``."""
+    for solution in rb.query(f"({predicate} ?d ?solution)", {"?d": designator}):
+        yield solution["?solution"]
+
+
+def install_designator_rules(resolver: Resolver) -> None:
+    """Install the designator predicates, grounding rules, generators and validator."""
+    rb = resolver.rule_base
+    rb.define("desig-prop", _desig_prop)
+    rb.define("loc-desig?", _kind_test("location"))
+    rb.define("obj-desig?", _kind_test("object"))
+    rb.define("action-desig?", _kind_test("action"))
+    rb.define("desig-equal", _desig_equal)
+    rb.register("pose-from-term", pose_from_term)
+    rb.add(_GROUNDING_RULES, module=MODULE)
+    resolver.register_keys("location", LOCATION_KEYS)
+    resolver.register_keys("object", OBJECT_KEYS)
+    resolver.register_keys("action", ACTION_KEYS)
+
+    for kind in ("location", "object", "action"):
+        predicate = f"{kind}-grounding"
+        resolver.register_generator(
+            predicate,
+            lambda d, p=predicate: grounding_solutions(rb, p, d),
+            priority=10,
+            kinds=(kind,),
+        )
+
+    def grounding_validator(designator: Designator, candidate: Any) -> Verdict:
+        if not isinstance(candidate, Pose):
+            return Verdict.UNKNOWN
+        groundings = list(grounding_solutions(rb, "location-grounding", designator))
+        if not groundings:
+            return Verdict.UNKNOWN
+        for g in groundings:
+            if (
+                isinstance(g, Pose)
+                and g.distance_to(candidate) < POSE_EQUAL_DISTANCE_M
+                and g.angle_to(candidate) < POSE_EQUAL_ANGLE_RAD
+            ):
+                return Verdict.ACCEPT
+        return Verdict.MAYBE_REJECT
+
+    resolver.register_validator("location-grounding", grounding_validator, priority=10)

@@ -1,0 +1,72 @@
+"""The logic engine: s-expression terms, unification and a lazy Prolog-style rule base.
+
+A re-creation of CRAM's ``cram_prolog`` as far as location designators need it::
+
+    from spatial_designators.logic import RuleBase
+
+    rb = RuleBase()
+    rb.add("(<- (p ?x) (member ?x (1 2)))")
+    list(rb.query("(p ?x)"))  # [{"?x": 1}, {"?x": 2}]
+
+See :mod:`.terms` for what a term is, :mod:`.reader` for the syntax, :mod:`.unify` for the
+unification rules, :mod:`.solver` for how cut and laziness work and :mod:`.builtins` for the
+built-in predicates.
+"""
+
+from __future__ import annotations
+
+from .errors import BuiltinArgumentError as BuiltinArgumentError
+from .errors import InvalidClauseError as InvalidClauseError
+from .errors import SolveDepthError as SolveDepthError
+from .errors import UnknownFunctionError as UnknownFunctionError
+from .reader import MAX_DEPTH as MAX_DEPTH
+from .reader import read as read
+from .reader import read_all as read_all
+from .reader import to_text as to_text
+from .rulebase import DEFAULT_MAX_DEPTH as DEFAULT_MAX_DEPTH
+from .rulebase import HostPredicate as HostPredicate
+from .rulebase import RuleBase as RuleBase
+from .substitution import Substitution as Substitution
+from .terms import FreshVar as FreshVar
+from .terms import Symbol as Symbol
+from .terms import Term as Term
+from .terms import Var as Var
+from .terms import fresh_var as fresh_var
+from .terms import is_number as is_number
+from .terms import term_variables as term_variables
+from .terms import to_python as to_python
+from .terms import to_term as to_term
+from .unify import atoms_equal as atoms_equal
+from .unify import is_ground as is_ground
+from .unify import substitute as substitute
+from .unify import unify as unify
+from .unify import walk as walk
+
+__all__ = [
+    "DEFAULT_MAX_DEPTH",
+    "MAX_DEPTH",
+    "BuiltinArgumentError",
+    "FreshVar",
+    "HostPredicate",
+    "InvalidClauseError",
+    "RuleBase",
+    "SolveDepthError",
+    "Substitution",
+    "Symbol",
+    "Term",
+    "UnknownFunctionError",
+    "Var",
+    "atoms_equal",
+    "fresh_var",
+    "is_ground",
+    "is_number",
+    "read",
+    "read_all",
+    "substitute",
+    "term_variables",
+    "to_python",
+    "to_term",
+    "to_text",
+    "unify",
+    "walk",
+]

@@ -1,0 +1,85 @@
+"""Exceptions of the logic engine that :mod:`spatial_designators.errors` does not define.
+
+All of them derive from :class:`~spatial_designators.errors.LogicError`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from ..errors import LogicError, UnknownNameError
+from .reader import to_text
+from .terms import Symbol
+
+
+class InvalidClauseError(LogicError):
+    """A clause or goal has the wrong shape.
+
+    Raised for heads that are not ``(name arg...)`` or a symbol, for body goals that are not
+    callable (numbers, strings, opaque objects), for clauses deeper than the compiler allows and
+    for clauses added to a name that is implemented in Python.
+
+    Attributes:
+        term: The offending clause or goal.
+    """
+
+    def __init__(self, message: str, term: object = None) -> None:
+        self.term = term
+        super().__init__(message)
+
+
+class BuiltinArgumentError(LogicError):
+    """A built-in predicate was called with arguments it cannot work with.
+
+    Examples: ``(< ?x 1)`` with ``?x`` unbound or bound to a symbol, ``(member ?x ?l)`` with
+    ``?l`` unbound, ``(length ?l -1)``.
+
+    Attributes:
+        predicate: The built-in's name, e.g. ``"<"``.
+        arguments: The goal's arguments with the bindings of the moment substituted.
+        expected: What the built-in needs, e.g. ``"two numbers"``.
+    """
+
+    def __init__(self, predicate: str, arguments: tuple[object, ...], expected: str) -> None:
+        self.predicate = predicate
+        self.arguments = arguments
+        self.expected = expected
+        goal = to_text((Symbol(predicate), *arguments))
+        super().__init__(f"bad arguments in {goal}: {predicate} expects {expected}")
+
+
+class SolveDepthError(LogicError):
+    """A proof got deeper than the rule base's ``max_depth`` (usually an endless recursion).
+
+    Also raised, with ``python_stack`` true, when host predicates that call the solver again
+    nest so deeply that Python's own recursion limit is reached.
+
+    Attributes:
+        max_depth: The limit of the rule base.
+        goal: The goal that would have gone past it.
+        python_stack: Whether Python's recursion limit, not ``max_depth``, was hit.
+    """
+
+    def __init__(self, max_depth: int, goal: object = None, *, python_stack: bool = False) -> None:
+        self.max_depth = max_depth
+        self.goal = goal
+        self.python_stack = python_stack
+        where = f" while calling {to_text(goal)[:200]}" if goal is not None else ""
+        if python_stack:
+            message = (
+                f"Python's recursion limit was reached{where}: host predicates that call the "
+                "solver again nest too deeply"
+            )
+        else:
+            message = (
+                f"maximum solving depth {max_depth} exceeded{where}; is a rule recursing "
+                "without end? (RuleBase(max_depth=...) raises the limit)"
+            )
+        super().__init__(message)
+
+
+class UnknownFunctionError(LogicError, UnknownNameError):
+    """``py-fun`` or ``py-pred`` names a callable that was never registered."""
+
+    def __init__(self, name: str, known: Iterable[str] = ()) -> None:
+        UnknownNameError.__init__(self, "host function", name, known)
