@@ -1,0 +1,24 @@
+"""The knowledge base: object types, table-setting slots and global numbers, as data.
+
+The packaged ``default.toml`` holds the thesis (2012) values; :class:`Knowledge` loads and
+validates it (or any other document), hands out frozen values, and makes overridden copies.
+:func:`knowledge_facts` renders it as fact texts for the rule engine.
+"""
+
+from __future__ import annotations
+
+from .base import Knowledge as Knowledge
+from .base import deep_merge as deep_merge
+from .facts import knowledge_facts as knowledge_facts
+from .model import SHAPE_CLASSES as SHAPE_CLASSES
+from .model import SUPPORT_SIDES as SUPPORT_SIDES
+from .model import GlobalSettings as GlobalSettings
+from .model import ObjectTypeInfo as ObjectTypeInfo
+from .model import PlacedTypeInfo as PlacedTypeInfo
+from .model import ShapeClass as ShapeClass
+from .model import SupportInfo as SupportInfo
+from .model import SupportPaddings as SupportPaddings
+from .model import SupportSide as SupportSide
+from .model import TableSettingInfo as TableSettingInfo
+from .schema import KnowledgeValueError as KnowledgeValueError
+from .schema import UnknownKnowledgeKeyError as UnknownKnowledgeKeyError
