@@ -114,8 +114,10 @@ class DesignatorResolutionError(DesignatorError):
         candidates: int,
         rejections: Mapping[str, int],
         reason: str,
+        notes: Iterable[str] = (),
     ) -> None:
         self.description = description
+        self.notes = tuple(notes)
         self.candidates = candidates
         self.rejections = dict(rejections)
         self.reason = reason
@@ -123,8 +125,16 @@ class DesignatorResolutionError(DesignatorError):
         super().__init__(
             f"unable to resolve designator {description}: {reason}; "
             f"{candidates} candidate(s) generated; rejections by validator: "
-            f"{per_validator or 'none'}"
+            f"{per_validator or 'none'}" + "".join(f"; {n}" for n in self.notes)
         )
+
+
+class NoCandidatesError(DesignatorError):
+    """Raised by a generator that has no candidates for a known reason (e.g. a vanished costmap).
+
+    The resolution loop records the message as a note, goes on with the next generator, and
+    reports the note if the designator cannot be resolved.
+    """
 
 
 # --- costmaps --------------------------------------------------------------------------------

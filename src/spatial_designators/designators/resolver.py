@@ -10,7 +10,6 @@ stream, as does the end of every generator, or ``max_seconds`` of work when set.
 
 from __future__ import annotations
 
-import itertools
 import threading
 import time
 from collections import Counter
@@ -18,10 +17,13 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from ..errors import (
     DesignatorError,
     DesignatorResolutionError,
     InvalidInputError,
+    NoCandidatesError,
     SpatialDesignatorError,
     UnknownNameError,
 )
@@ -57,6 +59,7 @@ class ResolutionStats:
         by_generator: Per generator name, the candidates it produced.
         seconds: Wall time spent generating and validating, s.
         reason: Why the stream ended, or None while it may go on.
+        notes: Why generators produced nothing (e.g. a costmap whose product vanished).
     """
 
     candidates: int = 0
@@ -65,6 +68,7 @@ class ResolutionStats:
     by_generator: Counter[str] = field(default_factory=Counter)
     seconds: float = 0.0
     reason: str | None = None
+    notes: list[str] = field(default_factory=list)
 
 
 class SolutionStream:
@@ -93,6 +97,8 @@ class SolutionStream:
                 produced = entry.function(self._designator)
                 for candidate in produced if produced is not None else ():
                     yield entry.name, candidate
+            except NoCandidatesError as e:
+                self.stats.notes.append(str(e))
             except SpatialDesignatorError:
                 raise
             except Exception as e:
@@ -183,7 +189,11 @@ class SolutionStream:
         else:
             reason = s.reason or "stream ended"
         return DesignatorResolutionError(
-            self._designator.description_text(), s.candidates, dict(s.rejections), reason
+            self._designator.description_text(),
+            s.candidates,
+            dict(s.rejections),
+            reason,
+            notes=s.notes,
         )
 
 
@@ -196,6 +206,12 @@ class Resolver:
         max_consecutive_rejections: Rejections in a row tolerated before a stream ends
             (default 200, CRAM 2012).
         max_seconds: Optional bound on the work (s) spent finding one solution.
+        rng: The random generator every sampler draws from, or a seed for one (default seed
+            0: resolution is reproducible unless the caller asks otherwise).
+
+    Attributes:
+        costmaps: The costmap machinery (:class:`CostmapSupport`): the sampler policy, the
+            validator threshold and the per-designator costmap cache.
     """
 
     def __init__(
@@ -204,7 +220,9 @@ class Resolver:
         *,
         max_consecutive_rejections: int = DEFAULT_MAX_CONSECUTIVE_REJECTIONS,
         max_seconds: float | None = None,
+        rng: np.random.Generator | int | None = 0,
     ) -> None:
+        from .costmap_rules import install_costmap_rules
         from .rules import install_designator_rules
 
         self.max_consecutive_rejections = max_consecutive_rejections
@@ -213,8 +231,9 @@ class Resolver:
         self._generators: dict[str, _Entry] = {}
         self._validators: dict[str, _Entry] = {}
         self._known_keys: dict[str, set[str]] = {kind: set() for kind in DESIGNATOR_CLASSES}
-        self._counter = itertools.count()
+        self.rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
         install_designator_rules(self)
+        self.costmaps = install_costmap_rules(self)
 
     # --- settings ----------------------------------------------------------------------------
 

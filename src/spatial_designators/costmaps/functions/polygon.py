@@ -1,0 +1,134 @@
+"""Polygon footprint indicator (even-odd rule), vectorised without a rasteriser."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import KW_ONLY, dataclass
+from functools import cached_property
+from typing import ClassVar
+
+import numpy as np
+
+from ...errors import InvalidInputError
+from ..grid import Grid
+from ..typing import Bounds
+from ..workspace import Workspace
+from .base import CostFunction
+
+
+@dataclass(frozen=True)
+class PolygonCost(CostFunction):
+    """1 inside a polygon (even-odd crossing rule), 0 outside (or reversed with ``invert``).
+
+    A point is inside when a ray from it towards +x crosses the boundary an odd number of
+    times, counting an edge ``(x1, y1)-(x2, y2)`` when ``(y1 > y) != (y2 > y)`` and the
+    crossing lies at ``x_cross > x``. The grid path computes each row's crossings once, sorts
+    them, and keeps the column intervals ``[x_0, x_1), [x_2, x_3), ...``.
+
+    Attributes:
+        vertices_xy_m: The polygon's vertices ``((x, y), ...)``, metres, at least 3; the last
+            connects back to the first.
+        invert: 0 inside and 1 outside instead.
+        name: Default derived from the vertices.
+        score: Default 3 (the semantic-map footprint / supporting-object score).
+    """
+
+    vertices_xy_m: tuple[tuple[float, float], ...]
+    invert: bool = False
+    _: KW_ONLY
+    name: str = ""
+    score: float = 3.0
+    _cheap: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.vertices_xy_m, dtype=float)
+        if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3 or not np.all(np.isfinite(v)):
+            raise InvalidInputError(
+                f"vertices_xy_m must be >= 3 finite (x, y) pairs, got {self.vertices_xy_m!r}"
+            )
+        object.__setattr__(self, "vertices_xy_m", tuple((float(x), float(y)) for x, y in v))
+        if not self.name:
+            desc = ";".join(f"{x:.6g},{y:.6g}" for x, y in self.vertices_xy_m)
+            object.__setattr__(
+                self, "name", f"{'polygon-invert' if self.invert else 'polygon'}({desc})"
+            )
+        self._check_name_and_score()
+
+    @classmethod
+    def from_sequence(
+        cls,
+        vertices_xy_m: Sequence[Sequence[float]],
+        *,
+        invert: bool = False,
+        name: str = "",
+        score: float = 3.0,
+    ) -> PolygonCost:
+        """Build from any sequence of ``(x, y)`` pairs (lists, an ``(n, 2)`` array, ...)."""
+        pts = tuple((float(p[0]), float(p[1])) for p in vertices_xy_m)
+        return cls(pts, invert, name=name, score=score)
+
+    @cached_property
+    def _edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        v = np.asarray(self.vertices_xy_m)
+        w = np.roll(v, -1, axis=0)
+        return v[:, 0], v[:, 1], w[:, 0], w[:, 1]
+
+    def bounds(self) -> Bounds | None:
+        """The vertices' bounding box when not inverted, else None."""
+        if self.invert:
+            return None
+        v = np.asarray(self.vertices_xy_m)
+        return (
+            float(v[:, 0].min()),
+            float(v[:, 1].min()),
+            float(v[:, 0].max()),
+            float(v[:, 1].max()),
+        )
+
+    def _crossings(self, y: np.ndarray) -> np.ndarray:
+        """Return the x of each edge's crossing with the horizontal line at each ``y``.
+
+        +inf where the edge does not cross the line. Shape ``y.shape + (edges,)``.
+        """
+        x1, y1, x2, y2 = self._edges
+        yy = y[..., None]
+        crosses = (y1 > yy) != (y2 > yy)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            t = x1 + (yy - y1) * (x2 - x1) / (y2 - y1)
+        return np.where(crosses, t, np.inf)
+
+    def values(self, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        """1.0 / 0.0 at the points, float64."""
+        x, y = np.broadcast_arrays(np.asarray(x_m, dtype=float), np.asarray(y_m, dtype=float))
+        t = self._crossings(y)
+        counted = (t > x[..., None]) & (t < np.inf)
+        odd = (np.count_nonzero(counted, axis=-1) % 2) == 1
+        return (odd != self.invert).astype(float)
+
+    def multiply_into(self, grid: Grid, out: np.ndarray, work: Workspace) -> None:
+        """Zero the cells outside (inside, when inverted) the polygon."""
+        t = np.sort(self._crossings(grid.ys), axis=1)  # (rows, edges), inf last
+        n = grid.cols
+        # First column whose centre is >= t (searching the centre vector itself).
+        first = np.searchsorted(grid.xs, t.ravel(), side="left").reshape(t.shape)
+        pairs = first.shape[1] // 2
+        live = np.flatnonzero(first[:, 0] < n) if pairs else np.empty(0, np.intp)
+        if live.size == 0:
+            if not self.invert:
+                out[...] = 0.0
+            return
+        r0, r1 = int(live[0]), int(live[-1]) + 1
+        band = out[r0:r1]
+        index = np.arange(n, dtype=np.intp)[None, :]
+        inside = np.zeros(band.shape, dtype=bool)
+        for k in range(pairs):
+            a, b = first[r0:r1, 2 * k, None], first[r0:r1, 2 * k + 1, None]
+            if np.all(a >= b):
+                continue
+            inside |= (index >= a) & (index < b)
+        if self.invert:
+            np.logical_not(inside, out=inside)
+        else:
+            out[:r0] = 0.0
+            out[r1:] = 0.0
+        np.multiply(band, inside, out=band)

@@ -1,0 +1,250 @@
+"""Costmaps in the rule engine: predicates, the costmap generator and the costmap validator.
+
+Installed into every :class:`~spatial_designators.designators.Resolver` (cram-reference 2.5,
+9.1, 10.1, 12):
+
+* ``(costmap ?cm)``: a new empty costmap from the facts ``(costmap-size W H)``,
+  ``(costmap-origin X Y)`` and ``(costmap-resolution R)`` (metres; defaults 7 x 7 m at
+  (-3.5, -3.5), 0.01 m, module ``costmap-defaults``, which a knowledge base may replace);
+* ``(costmap-add-function NAME (FACTORY ARG...) ?cm)``: calls the Python factory registered
+  with ``rule_base.register(FACTORY, f)``, which returns a
+  :class:`~spatial_designators.costmaps.CostFunction`; a bound symbol ``NAME`` renames it
+  (names deduplicate: one function per name). A ``CostFunction`` object may stand in place of
+  the factory call;
+* ``(costmap-add-height-generator (FACTORY ARG...) ?cm)`` and
+  ``(costmap-add-orientation-generator (FACTORY ARG...) ?cm)``: likewise, factories returning
+  a height generator ``h(x, y) -> [z...]`` or an orientation generator ``o(x, y, prev)``;
+* ``(desig-costmap ?d ?cm)``: extensible; rule modules add clauses (none by default);
+* ``(merged-desig-costmap ?d ?cm)``: all ``desig-costmap`` solutions merged into one.
+
+The **costmap generator** (priority 20) samples the merged costmap of a designator: a
+designator with no ``desig-costmap`` solution yields no candidates (not an error); a product
+that vanishes ends the generator with a note that names the functions. The sampler is the
+designator's ``(sampler random|priority)`` property, else :attr:`CostmapSupport.choose_sampler`.
+The **costmap validator** (priority 20) accepts a pose whose cell value divided by the
+maximum exceeds :attr:`CostmapSupport.threshold` (0.20, the thesis value) and whose z is
+within 1 mm of a candidate height (when the costmap has height generators).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import weakref
+from collections.abc import Callable, Iterable, Iterator
+from typing import TYPE_CHECKING, Any, Literal
+
+from ..costmaps import (
+    CostFunction,
+    Grid,
+    LocationCostmap,
+    PrioritySampler,
+    RandomSampler,
+    Sampler,
+    Workspace,
+    merge,
+)
+from ..errors import (
+    CostmapError,
+    InvalidDistributionError,
+    InvalidInputError,
+    NoCandidatesError,
+    UnknownNameError,
+)
+from ..logic import RuleBase, Substitution, Symbol, substitute, to_python, walk
+from ..pose import Pose
+from .designator import Designator
+from .verdicts import Verdict
+
+if TYPE_CHECKING:
+    from .resolver import Resolver
+
+SamplerName = Literal["random", "priority"]
+SAMPLERS: tuple[SamplerName, ...] = ("random", "priority")
+
+#: The thesis's costmap validator threshold on value / max (later CRAM: 0.10).
+DEFAULT_COSTMAP_THRESHOLD = 0.20
+#: Height tolerance of the costmap validator, m.
+HEIGHT_TOLERANCE_M = 1e-3
+
+_DEFAULT_FACTS = """
+(costmap-size 7.0 7.0)
+(costmap-origin -3.5 -3.5)
+(costmap-resolution 0.01)
+"""
+
+_RULES = """
+(<- (costmap ?cm)
+    (costmap-size ?w ?h) (costmap-origin ?x ?y) (costmap-resolution ?r)
+    (py-fun make-costmap ?w ?h ?x ?y ?r ?cm))
+(<- (desig-costmap ?d ?cm) (fail))
+(<- (merged-desig-costmap ?d ?cm)
+    (bagof ?c (desig-costmap ?d ?c) ?cms)
+    (py-fun merge-costmaps ?cms ?cm))
+"""
+
+
+class CostmapSupport:
+    """The costmap machinery one resolver owns: cache, work buffers, sampler policy, threshold.
+
+    Attributes:
+        threshold: The costmap validator's threshold on ``value / max`` (0 to 1).
+        choose_sampler: Picks the sampler for a designator without a ``(sampler ...)``
+            property; returns ``"random"`` or ``"priority"``. Random by default.
+    """
+
+    def __init__(self, resolver: Resolver) -> None:
+        self._resolver = resolver
+        self._workspace = Workspace()
+        self._cache: weakref.WeakKeyDictionary[Designator, LocationCostmap | None] = (
+            weakref.WeakKeyDictionary()
+        )
+        self.threshold = DEFAULT_COSTMAP_THRESHOLD
+        self.choose_sampler: Callable[[Designator], SamplerName] = lambda d: "random"
+
+    @property
+    def rule_base(self) -> RuleBase:
+        """The resolver's rule base."""
+        return self._resolver.rule_base
+
+    def make_costmap(
+        self, width_m: float, height_m: float, x_m: float, y_m: float, resolution_m: float
+    ) -> LocationCostmap:
+        """A new empty costmap over the given extent (m) sharing this support's buffers."""
+        grid = Grid.from_size(width_m, height_m, resolution_m, origin_xy_m=(x_m, y_m))
+        return LocationCostmap(grid, workspace=self._workspace)
+
+    def costmap(self, designator: Designator) -> LocationCostmap | None:
+        """The merged costmap of ``designator``'s chain (cached), or None if no rule applies."""
+        first = designator.first()
+        if first in self._cache:
+            return self._cache[first]
+        solution = self.rule_base.first("(merged-desig-costmap ?d ?cm)", {"?d": first})
+        cm = None if solution is None else solution["?cm"]
+        self._cache[first] = cm
+        return cm
+
+    def sampler_for(self, designator: Designator) -> Sampler:
+        """The sampler for ``designator``: its ``(sampler ...)`` property or the policy."""
+        name = designator.get("sampler")
+        if name is None:
+            name = self.choose_sampler(designator)
+        if name == "random":
+            return RandomSampler()
+        if name == "priority":
+            return PrioritySampler()
+        raise UnknownNameError("sampler", name, SAMPLERS)
+
+    def generate(self, designator: Designator) -> Iterator[Pose]:
+        """Poses sampled from the designator's merged costmap (none without a costmap)."""
+        cm = self.costmap(designator)
+        if cm is None:
+            return iter(())
+        sampler = self.sampler_for(designator)
+        try:
+            cm.window_matrix  # noqa: B018 - compute now so a vanished product is reported here
+        except InvalidDistributionError as e:
+            raise NoCandidatesError(f"costmap: {e}") from e
+        return cm.poses(sampler, self._resolver.rng)
+
+    def validate(self, designator: Designator, candidate: Any) -> Verdict:
+        """The costmap validator (cram-reference 9.1)."""
+        if not isinstance(candidate, Pose):
+            return Verdict.UNKNOWN
+        cm = self.costmap(designator)
+        if cm is None:
+            return Verdict.UNKNOWN
+        try:
+            peak = cm.max_value
+            ratio = cm.value(candidate.x, candidate.y) / peak if peak > 0 else 0.0
+        except InvalidDistributionError:
+            return Verdict.MAYBE_REJECT
+        if ratio <= self.threshold:
+            return Verdict.REJECT
+        if not cm.height_generators:
+            return Verdict.ACCEPT
+        heights = cm.heights(candidate.x, candidate.y)
+        if any(abs(h - candidate.z) < HEIGHT_TOLERANCE_M for h in heights):
+            return Verdict.ACCEPT
+        return Verdict.REJECT
+
+
+# --- predicates ------------------------------------------------------------------------------
+
+
+def _call_factory(rb: RuleBase, spec: Any, what: str) -> Any:
+    """Evaluate ``(FACTORY ARG...)`` (or return an object given directly)."""
+    if isinstance(spec, tuple) and spec and isinstance(spec[0], Symbol):
+        factory = rb.function(spec[0].name)
+        args = [to_python(a) for a in spec[1:]]
+        try:
+            return factory(*args)
+        except (CostmapError, InvalidInputError):
+            raise
+        except Exception as e:
+            raise InvalidInputError(
+                f"{what} factory '{spec[0].name}' failed on {args!r}: {type(e).__name__}: {e}"
+            ) from e
+    if isinstance(spec, tuple):
+        raise InvalidInputError(f"{what}: expected (FACTORY ARG...), got {to_python(spec)!r}")
+    return spec
+
+
+def _costmap_arg(value: Any, predicate: str) -> LocationCostmap:
+    if not isinstance(value, LocationCostmap):
+        raise InvalidInputError(f"{predicate}: the last argument must be a costmap, got {value!r}")
+    return value
+
+
+def _add_function(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Substitution | None:
+    name, spec, cm = (walk(a, s) for a in args)
+    fn = _call_factory(rb, substitute(spec, s), "cost function")
+    if not isinstance(fn, CostFunction):
+        raise InvalidInputError(f"costmap-add-function: not a CostFunction: {fn!r}")
+    label = name.name if isinstance(name, Symbol) else name if isinstance(name, str) else None
+    if label is not None and label != fn.name:
+        fn = dataclasses.replace(fn, name=label)
+    _costmap_arg(cm, "costmap-add-function").add_function(fn)
+    return s
+
+
+def _adder(method: str, what: str):
+    def handler(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Substitution | None:
+        spec, cm = (walk(a, s) for a in args)
+        generator = _call_factory(rb, substitute(spec, s), what)
+        if not callable(generator):
+            raise InvalidInputError(f"{what}: not callable: {generator!r}")
+        getattr(_costmap_arg(cm, f"costmap-add-{what}"), method)(generator)
+        return s
+
+    return handler
+
+
+def _merge(costmaps: Iterable[Any]) -> LocationCostmap:
+    return merge(*[_costmap_arg(c, "merged-desig-costmap") for c in costmaps])
+
+
+def install_costmap_rules(resolver: Resolver) -> CostmapSupport:
+    """Install the costmap predicates, generator (20) and validator (20); return the support."""
+    support = CostmapSupport(resolver)
+    rb = resolver.rule_base
+    rb.register("make-costmap", support.make_costmap)
+    rb.register("merge-costmaps", _merge)
+    rb.define("costmap-add-function", _add_function, arity=3, deterministic=True)
+    rb.define(
+        "costmap-add-height-generator",
+        _adder("add_height_generator", "height-generator"),
+        arity=2,
+        deterministic=True,
+    )
+    rb.define(
+        "costmap-add-orientation-generator",
+        _adder("add_orientation_generator", "orientation-generator"),
+        arity=2,
+        deterministic=True,
+    )
+    rb.add(_DEFAULT_FACTS, module="costmap-defaults")
+    rb.add(_RULES, module="costmaps")
+    resolver.register_keys("location", ("sampler",))
+    resolver.register_generator("location-costmap", support.generate, priority=20)
+    resolver.register_validator("location-costmap", support.validate, priority=20)
+    return support
