@@ -30,7 +30,7 @@ def facts() -> list[str]:
         "(orientation-matters knife)",
         "(rotationally-symmetric plate)",
         "(object-nominal-extents plate 0.26 0.26 0.02)",
-        "(object-type spoon)",
+        "(known-object-type spoon)",
         "(costmap-resolution 0.01)",
         "(costmap-size 7.0 7.0)",
         "(costmap-origin -3.5 -3.5)",

@@ -26,7 +26,7 @@ Global settings, one fact each::
 
 Per object type ``T`` (sorted by name; optional facts only when they hold)::
 
-    (object-type T)
+    (known-object-type T)
     (object-shape T circle|rectangle|oval|complex)
     (object-handle-size T 0.04)                     ; complex shapes only
     (object-padding T 0.005)
@@ -41,7 +41,7 @@ Per table-setting support ``S`` and placed type ``P`` (sorted)::
     (preferred-supporting-object-side S +)          ; + or -
     (max-slot-size P 0.8)  (min-slot-size P 0.5)  (position-deviation-threshold P 0.03)
 
-The ``default`` entries become separate predicates, so that enumerating ``(object-type ?t)``
+The ``default`` entries become separate predicates, so that enumerating ``(known-object-type ?t)``
 or ``(object-shape ?t ?s)`` never yields a pseudo-type ``default``; rules fall back on them
 explicitly (e.g. a clause that tries ``(max-slot-size ?p ?v)`` first and cuts)::
 
@@ -105,7 +105,7 @@ def _flatten(value: object) -> Iterable[object]:
 
 def _type_facts(name: str, info: ObjectTypeInfo) -> list[str]:
     out = [
-        _fact("object-type", name),
+        _fact("known-object-type", name),
         _fact("object-shape", name, info.shape),
     ]
     if info.shape == "complex":

@@ -1,0 +1,43 @@
+"""Mesh files (STL, OBJ, ...) read with trimesh: convex hull points in the mesh frame, metres.
+
+pybullet turns a mesh collision shape into its convex hull, so the hull's vertices describe
+exactly the shape it collides with: their lowest point is the resting height, their extremes
+the bounding box. The mesh frame is kept as it is (YCB scans are not centred on their origin).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ModelLoadError
+from .geometry import read_only
+
+
+def mesh_hull_points(
+    path: str | os.PathLike[str], scale: Sequence[float] = (1.0, 1.0, 1.0)
+) -> np.ndarray:
+    """Return the convex hull vertices of a mesh file, scaled, in the mesh frame: ``(N, 3)``, m.
+
+    Raises:
+        ModelLoadError: the file is missing, unreadable or holds no 3-D geometry.
+    """
+    mesh_path = Path(path)
+    if not mesh_path.is_file():
+        raise ModelLoadError(f"mesh file '{mesh_path}' does not exist")
+    try:
+        import trimesh
+
+        mesh = trimesh.load(str(mesh_path), force="mesh", process=False)
+        vertices = np.asarray(mesh.vertices, dtype=float) * np.asarray(scale, dtype=float)
+        if len(vertices) < 4:
+            raise ValueError(f"only {len(vertices)} vertices")
+        hull = trimesh.convex.convex_hull(vertices)
+        return read_only(np.asarray(hull.vertices, dtype=float))
+    except ModelLoadError:
+        raise
+    except Exception as e:  # trimesh raises many types for bad files
+        raise ModelLoadError(f"cannot read mesh '{mesh_path}': {e}") from e

@@ -1,0 +1,270 @@
+"""Reading URDF files without a simulator: ``package://`` resolution, link poses, geometry.
+
+A :class:`UrdfModel` is the file's kinematic tree evaluated at zero joint values (every link's
+pose in the model's root frame) plus each link's collision geometry, with every mesh path
+resolved to an absolute file. ``resolved_text`` is the URDF with those absolute paths, ready for
+a loader (pybullet) that does not understand ``package://``.
+
+Mesh references are resolved as: ``package://NAME/rest`` -> ``packages[NAME] / rest``;
+``file:///abs`` and absolute paths as they are; relative paths against the URDF's folder.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Literal
+
+from ..errors import ModelLoadError, UnknownNameError
+from ..pose import Pose, Quaternion, Vector3, quaternion_multiply
+
+PackageMap = Mapping[str, "str | os.PathLike[str]"]
+"""ROS package name -> folder holding that package's files."""
+
+GeometryKind = Literal["box", "cylinder", "sphere", "mesh"]
+JointType = Literal["fixed", "revolute", "continuous", "prismatic", "floating", "planar"]
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """One ``<collision>`` element of a link.
+
+    ``origin_in_link`` is the collision origin in the link frame. ``size_m`` is the full box
+    size for a box, ``(2 r, 2 r, length)`` for a z-axis cylinder, ``(2 r,) * 3`` for a sphere,
+    and the scale factors for a mesh (``mesh_path`` then names the resolved file).
+    """
+
+    kind: GeometryKind
+    origin_in_link: Pose
+    size_m: Vector3
+    mesh_path: Path | None = None
+
+
+@dataclass(frozen=True)
+class UrdfLink:
+    """A link: its frame in the model root frame at zero joints, its collision geometry."""
+
+    name: str
+    pose_in_root: Pose
+    collisions: tuple[Geometry, ...]
+    mass_kg: float = 0.0
+
+
+@dataclass(frozen=True)
+class UrdfJoint:
+    """A joint: type, parent and child link, origin of the child frame in the parent frame."""
+
+    name: str
+    type: JointType
+    parent: str
+    child: str
+    origin_in_parent: Pose
+
+
+@dataclass(frozen=True)
+class UrdfModel:
+    """A parsed URDF file (see the module docstring)."""
+
+    path: Path
+    name: str
+    root_link: str
+    links: Mapping[str, UrdfLink]
+    joints: tuple[UrdfJoint, ...]
+    resolved_text: str = field(repr=False)
+
+    def link(self, name: str) -> UrdfLink:
+        """Return the link called ``name``; :class:`UnknownNameError` lists the known links."""
+        try:
+            return self.links[name]
+        except KeyError:
+            raise UnknownNameError(f"link of {self.name}", name, self.links) from None
+
+
+def quaternion_from_rpy(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Quaternion:
+    """URDF ``rpy`` (fixed axes x, then y, then z) as a quaternion ``(x, y, z, w)``."""
+
+    def axis(i: int, a: float) -> Quaternion:
+        q = [0.0, 0.0, 0.0, math.cos(0.5 * a)]
+        q[i] = math.sin(0.5 * a)
+        return (q[0], q[1], q[2], q[3])
+
+    q = quaternion_multiply(axis(2, yaw_rad), axis(1, pitch_rad))
+    return quaternion_multiply(q, axis(0, roll_rad))
+
+
+def _floats(text: str | None, n: int, default: float, where: str) -> tuple[float, ...]:
+    if text is None:
+        return (default,) * n
+    try:
+        values = tuple(float(v) for v in text.split())
+    except ValueError as e:
+        raise ModelLoadError(f"{where}: expected {n} numbers, got {text!r}") from e
+    if len(values) == 1 and n > 1:
+        values = values * n
+    if len(values) != n or not all(math.isfinite(v) for v in values):
+        raise ModelLoadError(f"{where}: expected {n} finite numbers, got {text!r}")
+    return values
+
+
+def _origin(element: ET.Element | None, where: str) -> Pose:
+    if element is None:
+        return Pose()
+    xyz = _floats(element.get("xyz"), 3, 0.0, f"{where} origin xyz")
+    rpy = _floats(element.get("rpy"), 3, 0.0, f"{where} origin rpy")
+    return Pose(xyz, quaternion_from_rpy(*rpy))  # type: ignore[arg-type]
+
+
+def resolve_uri(uri: str, packages: PackageMap, base_dir: Path) -> Path:
+    """Resolve a URDF file reference to an existing absolute path.
+
+    Raises:
+        ModelLoadError: the package is not in ``packages`` or the file does not exist.
+    """
+    if uri.startswith("package://"):
+        package, _, rest = uri[len("package://") :].partition("/")
+        if package not in packages:
+            known = ", ".join(sorted(packages)) or "none"
+            raise ModelLoadError(
+                f"cannot resolve '{uri}': package '{package}' is not in the package map "
+                f"(known: {known})"
+            )
+        path = Path(packages[package]) / rest
+    elif uri.startswith("file://"):
+        path = Path(uri[len("file://") :])
+    else:
+        path = Path(uri)
+        if not path.is_absolute():
+            path = base_dir / path
+    path = path.resolve()
+    if not path.is_file():
+        raise ModelLoadError(f"file '{path}' (referenced as '{uri}') does not exist")
+    return path
+
+
+def _geometry(collision: ET.Element, where: str, resolved: dict[str, Path]) -> Geometry | None:
+    geometry = collision.find("geometry")
+    shape = None if geometry is None else next(iter(geometry), None)
+    if shape is None:
+        return None
+    origin = _origin(collision.find("origin"), where)
+    if shape.tag == "box":
+        size = _floats(shape.get("size"), 3, 0.0, f"{where} box size")
+        return Geometry("box", origin, size)  # type: ignore[arg-type]
+    if shape.tag in ("cylinder", "sphere"):
+        r = _floats(shape.get("radius"), 1, 0.0, f"{where} radius")[0]
+        if shape.tag == "sphere":
+            return Geometry("sphere", origin, (2 * r, 2 * r, 2 * r))
+        length = _floats(shape.get("length"), 1, 0.0, f"{where} length")[0]
+        return Geometry("cylinder", origin, (2 * r, 2 * r, length))
+    if shape.tag == "mesh":
+        scale = _floats(shape.get("scale"), 3, 1.0, f"{where} mesh scale")
+        path = resolved.get(shape.get("filename", ""))
+        if path is None:
+            raise ModelLoadError(f"{where}: mesh without a filename")
+        return Geometry("mesh", origin, scale, path)  # type: ignore[arg-type]
+    raise ModelLoadError(f"{where}: unsupported geometry <{shape.tag}>")
+
+
+def read_urdf(path: str | os.PathLike[str], packages: PackageMap | None = None) -> UrdfModel:
+    """Parse a URDF file; resolve and check every mesh it uses.
+
+    Args:
+        path: The URDF file.
+        packages: ROS package name -> folder, for ``package://NAME/...`` references.
+
+    Raises:
+        ModelLoadError: missing file, XML or URDF error, unknown package or missing mesh; the
+            message names the file, package or element.
+    """
+    urdf_path = Path(path).resolve()
+    packages = dict(packages or {})
+    try:
+        text = urdf_path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ModelLoadError(f"cannot read URDF '{urdf_path}': {e.strerror or e}") from e
+    try:
+        robot = ET.fromstring(text)
+    except ET.ParseError as e:
+        raise ModelLoadError(f"URDF '{urdf_path}' does not parse: {e}") from e
+    if robot.tag != "robot":
+        raise ModelLoadError(f"URDF '{urdf_path}': root element is <{robot.tag}>, not <robot>")
+    where_file = f"URDF '{urdf_path}'"
+
+    resolved: dict[str, Path] = {}
+    for element in robot.iter():
+        uri = element.get("filename")
+        if uri and uri not in resolved:
+            try:
+                resolved[uri] = resolve_uri(uri, packages, urdf_path.parent)
+            except ModelLoadError as e:
+                if element.tag == "mesh":  # textures are optional decoration
+                    raise ModelLoadError(f"{where_file}: {e}") from e
+
+    joints: list[UrdfJoint] = []
+    for j in robot.findall("joint"):
+        name = j.get("name", "")
+        parent, child = j.find("parent"), j.find("child")
+        if parent is None or child is None:
+            raise ModelLoadError(f"{where_file}: joint '{name}' lacks <parent> or <child>")
+        joint_type = j.get("type", "")
+        if joint_type not in ("fixed", "revolute", "continuous", "prismatic", "floating", "planar"):
+            raise ModelLoadError(f"{where_file}: joint '{name}' has unknown type '{joint_type}'")
+        origin = _origin(j.find("origin"), f"{where_file} joint '{name}'")
+        joints.append(
+            UrdfJoint(name, joint_type, parent.get("link", ""), child.get("link", ""), origin)  # type: ignore[arg-type]
+        )
+
+    link_elements = {link.get("name", ""): link for link in robot.findall("link")}
+    children = {j.child for j in joints}
+    roots = [n for n in link_elements if n not in children]
+    if len(roots) != 1:
+        raise ModelLoadError(f"{where_file}: expected one root link, found {roots}")
+    by_parent: dict[str, list[UrdfJoint]] = {}
+    for j in joints:
+        for end in (j.parent, j.child):
+            if end not in link_elements:
+                raise ModelLoadError(f"{where_file}: joint '{j.name}' names unknown link '{end}'")
+        by_parent.setdefault(j.parent, []).append(j)
+
+    poses = {roots[0]: Pose()}
+    stack = [roots[0]]
+    while stack:
+        parent_name = stack.pop()
+        for j in by_parent.get(parent_name, ()):
+            poses[j.child] = poses[parent_name] @ j.origin_in_parent
+            stack.append(j.child)
+
+    unreachable = sorted(set(link_elements) - set(poses))
+    if unreachable:
+        raise ModelLoadError(f"{where_file}: links not connected to the root: {unreachable}")
+    links: dict[str, UrdfLink] = {}
+    for name, element in link_elements.items():
+        where = f"{where_file} link '{name}'"
+        geometries = tuple(
+            g
+            for c in element.findall("collision")
+            if (g := _geometry(c, f"{where} collision", resolved)) is not None
+        )
+        mass = element.find("inertial/mass")
+        mass_kg = _floats(None if mass is None else mass.get("value"), 1, 0.0, where)[0]
+        links[name] = UrdfLink(name, poses[name], geometries, mass_kg)
+
+    def absolute(match: re.Match[str]) -> str:
+        uri = match.group(2)
+        return f"filename={match.group(1)}{resolved.get(uri, uri)}{match.group(1)}"
+
+    resolved_text = re.sub(r"filename\s*=\s*([\"'])(.*?)\1", absolute, text)
+    return UrdfModel(
+        path=urdf_path,
+        name=robot.get("name", urdf_path.stem),
+        root_link=roots[0],
+        links=MappingProxyType(links),
+        joints=tuple(joints),
+        resolved_text=resolved_text,
+    )

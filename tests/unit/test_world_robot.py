@@ -1,0 +1,114 @@
+"""The PR2 in the world: base, torso, joints (names, limits), link poses, attachments."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from spatial_designators.errors import InvalidInputError, UnknownNameError, WorldError
+from spatial_designators.pose import Pose
+from spatial_designators.world import World
+
+
+@pytest.fixture
+def world():
+    with World(visual_shapes=False) as w:
+        w.add_environment("kitchen")
+        w.add_robot(base=(0.5, 1.0, math.pi), torso_height_m=0.2)
+        yield w
+
+
+def test_tables_name_joints_links_and_limits(world):
+    robot = world.robot
+    assert robot.type == "pr2" and robot.base_link == "base_footprint"
+    assert robot.links["base_footprint"] == -1
+    assert "r_gripper_palm_link" in robot.links and "l_shoulder_pan_joint" in robot.joints
+    torso = robot.joint("torso_lift_joint")
+    assert torso.kind == "prismatic" and torso.lower == 0.0 and torso.upper == pytest.approx(0.31)
+    roll = robot.joint("r_forearm_roll_joint")
+    assert roll.lower == -math.inf and roll.upper == math.inf  # continuous
+    assert len(robot.movable_joints) >= 28
+    assert all(robot.joints[n].kind in ("revolute", "prismatic") for n in robot.movable_joints)
+    with pytest.raises(UnknownNameError):
+        robot.joint("r_elbow_joint")
+
+
+def test_base_and_torso(world):
+    assert world.robot_base == pytest.approx((0.5, 1.0, math.pi))
+    assert world.torso_height_m == pytest.approx(0.2)
+    world.set_robot_base((0.1, -0.2, 0.5))
+    assert world.robot_link_pose("base_footprint").position == pytest.approx((0.1, -0.2, 0.0))
+    assert world.robot_link_pose("base_footprint").yaw == pytest.approx(0.5)
+    low = world.robot_link_pose("torso_lift_link").z
+    world.set_torso_height(0.3)
+    assert world.robot_link_pose("torso_lift_link").z == pytest.approx(low + 0.1, abs=1e-6)
+    with pytest.raises(InvalidInputError):
+        world.set_torso_height(0.5)
+    with pytest.raises(InvalidInputError):
+        world.set_robot_base((math.nan, 0.0, 0.0))
+    assert world.torso_height_m == pytest.approx(0.3)
+
+
+def test_joint_setter_is_batched_checked_and_atomic(world):
+    world.set_joint_positions({"r_shoulder_pan_joint": -0.5, "r_elbow_flex_joint": -1.0})
+    q = world.joint_positions()
+    assert q["r_shoulder_pan_joint"] == -0.5 and q["r_elbow_flex_joint"] == -1.0
+    assert world.robot.read_joint_positions(world.client_id)["r_elbow_flex_joint"] == -1.0
+    with pytest.raises(InvalidInputError):  # out of limits: nothing changes
+        world.set_joint_positions({"r_shoulder_pan_joint": 0.0, "r_elbow_flex_joint": 1.0})
+    with pytest.raises(UnknownNameError):
+        world.set_joint_positions({"r_shoulder_pan_joint": 0.0, "no_such_joint": 0.0})
+    with pytest.raises(InvalidInputError):
+        world.set_joint_positions({"r_shoulder_pan_joint": math.nan})
+    assert world.joint_positions() == q
+
+
+def test_link_pose_follows_joints(world):
+    before = world.robot_link_pose("r_gripper_palm_link")
+    world.set_joint_positions({"r_shoulder_pan_joint": -1.0})
+    after = world.robot_link_pose("r_gripper_palm_link")
+    assert before.distance_to(after) > 0.3
+    with pytest.raises(UnknownNameError):
+        world.robot_link_pose("r_hand")
+
+
+def test_attached_object_follows_the_link(world):
+    palm = world.robot_link_pose("r_gripper_palm_link")
+    world.add_object("cup-1", "cup", Pose((palm.x - 0.12, palm.y, palm.z)))
+    world.attach("cup-1", "r_gripper_palm_link")
+    assert world.attachments == {"cup-1": "r_gripper_palm_link"}
+    offset = palm.inverse() @ world.object_pose("cup-1")
+    world.set_joint_positions({"r_shoulder_pan_joint": -0.8, "r_wrist_flex_joint": -0.5})
+    world.set_robot_base((0.0, 0.5, 2.0))
+    world.set_torso_height(0.25)
+    palm = world.robot_link_pose("r_gripper_palm_link")
+    assert (palm @ offset).is_close(world.object_pose("cup-1"), 1e-6, 1e-6)
+    world.detach("cup-1")
+    held = world.object_pose("cup-1")
+    world.set_joint_positions({"r_shoulder_pan_joint": 0.0})
+    assert world.object_pose("cup-1") == held
+    with pytest.raises(WorldError):
+        world.detach("cup-1")
+
+
+def test_one_robot_per_world_and_robot_calls_need_one():
+    with World(visual_shapes=False) as w:
+        with pytest.raises(WorldError):
+            w.set_robot_base((0.0, 0.0, 0.0))
+        with pytest.raises(UnknownNameError):
+            w.add_robot("hsr")
+        w.add_robot()
+        with pytest.raises(WorldError):
+            w.add_robot()
+
+
+def test_rejected_robot_configurations_leave_nothing_behind():
+    with World(visual_shapes=False) as w:
+        with pytest.raises(InvalidInputError):
+            w.add_robot(torso_height_m=2.0)
+        assert w.robot is None
+        w.add_robot(base=(0.5, 1.0, 0.0))
+        with pytest.raises(UnknownNameError):
+            w.robot_collisions(base=(-1.0, 1.0, 0.0), joint_positions={"nope": 0.0})
+        assert w.robot_base == pytest.approx((0.5, 1.0, 0.0))

@@ -1,0 +1,162 @@
+"""Scene files build worlds; bad files name the offending field."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from spatial_designators.errors import SceneFileError
+from spatial_designators.world import load_scene, scene_summary
+
+SCENE = {
+    "environment": "kitchen",
+    "robot": {"type": "pr2", "base": [0.5, 1.5, math.pi]},
+    "objects": [
+        {"name": "plate-1", "type": "plate", "position": [-1.1, 1.5]},
+        {"name": "cup-1", "type": "cup", "position": [-2.5, -1.2], "yaw": 0.5},
+        {"name": "fork-1", "type": "fork", "position": [0.3, 0.0, 1.0]},
+        {"name": "knife-1", "type": "knife", "position": [0.3, 0.0]},
+    ],
+}
+
+
+def test_load_scene_from_a_dict_places_objects():
+    with load_scene(SCENE, visual_shapes=False) as world:
+        assert world.object_names == ("plate-1", "cup-1", "fork-1", "knife-1")
+        assert world.object("plate-1").aabb_in_world.min_m[2] == pytest.approx(0.861)
+        assert world.object("cup-1").aabb_in_world.min_m[2] == pytest.approx(0.75)
+        assert world.object_pose("cup-1").yaw == pytest.approx(0.5)
+        assert world.object_pose("fork-1").position == pytest.approx((0.3, 0.0, 1.0))
+        assert world.object("knife-1").aabb_in_world.min_m[2] == pytest.approx(0.0)  # floor
+        assert world.robot_base == pytest.approx((0.5, 1.5, math.pi))
+
+
+def test_scene_summary_has_exactly_the_documented_shape():
+    with load_scene(SCENE, visual_shapes=False) as world:
+        summary = scene_summary(world)
+    json.dumps(summary)
+    assert set(summary) == {"surfaces", "objects", "robot"}
+    assert [s["name"] for s in summary["surfaces"]] == [
+        "kitchen_island_surface",
+        "sink_area_surface",
+        "table_surface",
+    ]
+    for s in summary["surfaces"]:
+        assert set(s) == {"name", "center", "yaw", "size", "top_z"}
+        assert len(s["center"]) == 2 and len(s["size"]) == 2
+    sink = summary["surfaces"][1]
+    assert sink["center"] == pytest.approx([1.535, 0.515]) and sink["yaw"] == pytest.approx(math.pi)
+    assert sink["size"] == pytest.approx([0.575, 1.6]) and sink["top_z"] == pytest.approx(0.85)
+    for o in summary["objects"]:
+        assert set(o) == {"name", "type", "position", "orientation", "yaw", "aabb"}
+        assert len(o["position"]) == 3 and len(o["orientation"]) == 4
+        assert len(o["aabb"]) == 2 and all(len(c) == 3 for c in o["aabb"])
+    plate = summary["objects"][0]
+    assert plate["aabb"][0] == pytest.approx([-1.23, 1.37, 0.861])
+    assert plate["aabb"][1] == pytest.approx([-0.97, 1.63, 0.881])
+    assert summary["robot"] == {"type": "pr2", "base": pytest.approx([0.5, 1.5, math.pi])}
+    with load_scene({"environment": "kitchen"}, visual_shapes=False) as world:
+        assert scene_summary(world)["robot"] is None
+        assert scene_summary(world)["objects"] == []
+
+
+def test_scene_file_paths_are_relative_to_the_file(tmp_path):
+    import trimesh
+
+    (tmp_path / "models").mkdir()
+    trimesh.creation.box(extents=(0.1, 0.1, 0.1)).export(tmp_path / "models" / "cube.stl")
+    scene = {
+        "environment": "kitchen",
+        "object_types": {"cube": {"mesh": "models/cube.stl", "mass_kg": 0.3}},
+        "objects": [{"name": "c", "type": "cube", "position": [-1.1, 1.5]}],
+    }
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene))
+    with load_scene(path, visual_shapes=False) as world:
+        assert world.object("c").aabb_in_world.min_m[2] == pytest.approx(0.861)
+
+
+def _objects(*entries):
+    return {"environment": "kitchen", "objects": list(entries)}
+
+
+PLATE = {"name": "p", "type": "plate", "position": [-1.1, 1.5]}
+
+
+@pytest.mark.parametrize(
+    ("scene", "field", "needle"),
+    [
+        (_objects(PLATE, PLATE, {**PLATE, "name": "q", "type": "plat"}), "objects[1].name", "p"),
+        (
+            _objects(PLATE, {**PLATE, "name": "q"}, {**PLATE, "name": "r", "type": "plat"}),
+            "objects[2].type",
+            "unknown type 'plat'; did you mean 'plate'? known: bowl",
+        ),
+        (_objects({"name": "p", "type": "plate"}), "objects[0].position", "missing"),
+        (_objects({**PLATE, "position": [1.0]}), "objects[0].position", "2 or 3"),
+        (_objects({**PLATE, "position": [1.0, "a"]}), "objects[0].position[1]", "number"),
+        (_objects({**PLATE, "position": [1.0, math.nan]}), "objects[0].position[1]", "finite"),
+        (_objects({**PLATE, "yaw": math.inf}), "objects[0].yaw", "finite"),
+        (_objects({**PLATE, "yaw": True}), "objects[0].yaw", "number"),
+        (_objects({**PLATE, "postion": [0, 0]}), "objects[0].postion", "unknown field"),
+        (_objects({**PLATE, "name": 3}), "objects[0].name", "string"),
+        (_objects({**PLATE, "surface": "tabel"}), "objects[0].surface", "table_surface"),
+        (_objects("plate"), "objects[0]", "JSON object"),
+        ({"environment": "kitchen", "objects": {}}, "objects", "list"),
+        ({"environment": "kichen"}, "environment", "unknown environment 'kichen'"),
+        ({"environment": 5}, "environment", "string"),
+        ({"objects": []}, "environment", "missing"),
+        ({"environment": "kitchen", "robots": {}}, "robots", "unknown field"),
+        (
+            {"environment": "kitchen", "robot": {"type": "hsr", "base": [0, 0, 0]}},
+            "robot.type",
+            "pr2",
+        ),
+        ({"environment": "kitchen", "robot": {"type": "pr2"}}, "robot.base", "missing"),
+        ({"environment": "kitchen", "robot": {"base": [0, 0]}}, "robot.base", "3"),
+        (
+            {"environment": "kitchen", "robot": {"base": [0, 0, 0], "joint_positions": {"x": 1}}},
+            "robot.joint_positions",
+            "unknown joint",
+        ),
+        ({"environment": "kitchen", "packages": []}, "packages", "JSON object"),
+        ({"environment": "kitchen", "object_types": {"t": {}}}, "object_types.t", "urdf"),
+    ],
+)
+def test_bad_scenes_name_the_field(scene, field, needle):
+    with pytest.raises(SceneFileError) as e:
+        load_scene(scene, visual_shapes=False)
+    assert e.value.field == field
+    assert str(e.value).startswith(f"{field}: ")
+    assert needle in str(e.value)
+
+
+def test_bad_files(tmp_path):
+    with pytest.raises(SceneFileError, match="cannot read"):
+        load_scene(tmp_path / "none.json")
+    broken = tmp_path / "broken.json"
+    broken.write_text('{"environment": "kitchen",')
+    with pytest.raises(SceneFileError) as e:
+        load_scene(broken)
+    assert e.value.field == "scene" and "line 1" in str(e.value)
+    listed = tmp_path / "list.json"
+    listed.write_text("[]")
+    with pytest.raises(SceneFileError, match="JSON object"):
+        load_scene(listed)
+    nan = tmp_path / "nan.json"
+    nan.write_text('{"environment": "kitchen", "robot": {"base": [NaN, 0, 0]}}')
+    with pytest.raises(SceneFileError) as e:
+        load_scene(nan)
+    assert e.value.field == "robot.base[0]"
+
+
+def test_environment_urdf_errors_are_scene_errors(tmp_path):
+    (tmp_path / "env.urdf").write_text(
+        '<robot name="e"><link name="a"><collision><geometry>'
+        '<mesh filename="package://nowhere/m.stl"/></geometry></collision></link></robot>'
+    )
+    with pytest.raises(SceneFileError) as e:
+        load_scene({"environment": "env.urdf"}, base_dir=tmp_path)
+    assert e.value.field == "environment" and "nowhere" in str(e.value)
