@@ -20,15 +20,72 @@ EXIT_BAD_INPUT = 2
 EXIT_UNRESOLVED = 3
 
 
-def _cmd_inspect(args: argparse.Namespace) -> int:
-    from .world import load_scene, scene_summary
+def _load_scene(scene: str):
+    """A scene file, or the built-in kitchen for the word ``kitchen`` (when no such file)."""
+    from pathlib import Path
 
-    with load_scene(args.scene) as world:
+    from .world import load_scene
+
+    if scene == "kitchen" and not Path(scene).exists():
+        return load_scene({"environment": "kitchen"})
+    return load_scene(scene)
+
+
+def _cmd_inspect(args: argparse.Namespace) -> int:
+    from .world import scene_summary
+
+    with _load_scene(args.scene) as world:
         summary = scene_summary(world)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         _print_summary(summary)
+    return EXIT_OK
+
+
+def _reasoner(args: argparse.Namespace):
+    from .reasoner import SpatialReasoner
+
+    world = _load_scene(args.scene)
+    reasoner = SpatialReasoner(world, seed=args.seed)
+    if args.sampler != "auto":
+        reasoner.resolver.costmaps.choose_sampler = lambda d: args.sampler
+    return world, reasoner
+
+
+def _cmd_resolve(args: argparse.Namespace) -> int:
+    world, reasoner = _reasoner(args)
+    with world:
+        result = reasoner.resolve(args.designator, n=args.n)
+    if len(result.solutions) < args.n:
+        print(
+            f"spatial-designators: only {len(result.solutions)} of {args.n} solutions exist",
+            file=sys.stderr,
+        )
+    if args.json:
+        print(json.dumps(result.to_json(), indent=2))
+        return EXIT_OK
+    print(f"{result.designator.description_text()}")
+    for i, p in enumerate(result.solutions, 1):
+        x, y, z = p.pose_in_world.position
+        print(f"  {i}: ({x:+.3f}, {y:+.3f}, {z:+.3f}) m  yaw {p.yaw:+.3f} rad  on {p.support}")
+    rejected = ", ".join(f"{k} {v}" for k, v in sorted(result.rejections.items())) or "none"
+    print(
+        f"  {result.candidates} candidate(s), rejected: {rejected}, {1000 * result.seconds:.1f} ms"
+    )
+    return EXIT_OK
+
+
+def _cmd_costmap(args: argparse.Namespace) -> int:
+    from .costmaps import render_png
+    from .world.topview import top_view
+
+    world, reasoner = _reasoner(args)
+    with world:
+        cm = reasoner.costmap(args.designator)
+        background = top_view(world, cm.grid)
+        render_png(cm, args.out, background=background)
+    print(f"wrote {args.out}")
     return EXIT_OK
 
 
@@ -49,6 +106,16 @@ def _print_summary(summary: dict[str, Any]) -> None:
     if robot is not None:
         x, y, yaw = robot["base"]
         print(f"robot: {robot['type']} base ({x:+.3f}, {y:+.3f}) m yaw {yaw:+.3f} rad")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -72,6 +139,29 @@ def build_parser() -> argparse.ArgumentParser:
     )
     inspect.add_argument("--json", action="store_true", help="print the scene as JSON")
     inspect.set_defaults(handler=_cmd_inspect)
+
+    for name, handler, text in (
+        ("resolve", _cmd_resolve, "resolve a location designator against a scene"),
+        ("costmap", _cmd_costmap, "draw a designator's costmap over a top view of the scene"),
+    ):
+        cmd = sub.add_parser(name, help=text)
+        cmd.add_argument("scene", help="scene JSON file, or 'kitchen' (built-in)")
+        cmd.add_argument(
+            "designator", help="the description, e.g. '((left-of plate-1) (for fork-1))'"
+        )
+        cmd.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+        cmd.add_argument(
+            "--sampler",
+            choices=("auto", "random", "priority"),
+            default="auto",
+            help="costmap sampler (auto: priority for directional relations and table setting)",
+        )
+        cmd.set_defaults(handler=handler)
+        if name == "resolve":
+            cmd.add_argument("--n", type=_positive_int, default=1, help="number of solutions")
+            cmd.add_argument("--json", action="store_true", help="print the result as JSON")
+        else:
+            cmd.add_argument("--out", required=True, help="PNG file to write")
     return parser
 
 

@@ -123,7 +123,7 @@ def test_table_setting_for_our_kitchen(kb):
     ts = kb.table_setting("kitchen_island_surface", "plate")
     assert ts.paddings == SupportPaddings(0.03, 0.03, 0.03, 0.03)
     assert ts.preferred_side == "+"
-    assert (ts.max_slot_size_m, ts.min_slot_size_m) == (0.8, 0.5)
+    assert (ts.max_slot_size_m, ts.min_slot_size_m) == (0.8, 0.35)  # rows fit a 0.8 m counter
     assert ts.position_deviation_threshold_m == 0.03
     assert not ts.support_from_default and not ts.placed_from_default
     bowl = kb.table_setting("table_surface", "bowl")

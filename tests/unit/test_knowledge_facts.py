@@ -48,7 +48,7 @@ def facts() -> list[str]:
         "(table-setting-paddings kitchen_island_surface 0.03 0.03 0.03 0.03)",
         "(preferred-supporting-object-side kitchen_island_surface +)",
         "(max-slot-size plate 0.8)",
-        "(min-slot-size plate 0.5)",
+        "(min-slot-size plate 0.35)",
         "(position-deviation-threshold plate 0.03)",
         "(max-slot-size bowl 0.6)",
         "(min-slot-size bowl 0.2)",

@@ -72,15 +72,17 @@ def test_asymmetric_paddings_shift_the_slots():
 
 
 def test_our_kitchen_island_fits_four_plates():
-    """The default knowledge: 0.8 x 2.45 island, 0.03 paddings -> plates at (+-0.12, +-0.4)."""
+    """The default knowledge: 0.8 x 2.45 island, 0.03 paddings -> plates at (+-0.195, +-0.4)."""
     ts = Knowledge.default().table_setting("kitchen_island_surface", "plate")
     pts = slot_points(
         (0.8, 2.45), ts.paddings, 4, ts.min_slot_size_m, ts.max_slot_size_m, ts.preferred_side
     )
-    assert _as_set(pts) == _as_set([(0.12, 0.4), (0.12, -0.4), (-0.12, 0.4), (-0.12, -0.4)])
-    assert max_slot_count((0.8, 2.45), ts.paddings, ts.min_slot_size_m) == 8
-    # plate discs stay on the island: |x| + plate radius < 0.4
+    expected = [(0.195, 0.4), (0.195, -0.4), (-0.195, 0.4), (-0.195, -0.4)]
+    assert _as_set(pts) == _as_set(expected)
+    assert max_slot_count((0.8, 2.45), ts.paddings, ts.min_slot_size_m) == 12
+    # plate discs stay on the island (|x| + plate radius < 0.4) and rows do not overlap
     assert np.all(np.abs(pts[:, 0]) + 0.13 < 0.4)
+    assert np.all(2 * np.abs(pts[:, 0]) > 0.26 + 0.1)
 
 
 def test_slot_points_are_read_only():

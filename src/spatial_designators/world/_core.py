@@ -21,7 +21,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import pybullet
 
@@ -100,6 +100,7 @@ class WorldCore:
         self._tmp: tempfile.TemporaryDirectory[str] | None = None
         self._files: dict[str, Path] = {}
         self._mesh_shapes: dict[str, tuple[int, int]] = {}
+        self._probes: dict[str, tuple[int, Any]] = {}  # type -> (hull shape, hull points)
         self._snapshots: weakref.WeakSet[WorldSnapshot] = weakref.WeakSet()
         self._broadphase_stale = False
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import weakref
 from collections.abc import Mapping, Sequence
 
+import numpy as np
 import pybullet
 
 from ..errors import InvalidInputError, WorldError
@@ -25,6 +26,7 @@ from .collisions import (
     ContactReport,
 )
 from .errors import StaleSnapshotError
+from .geometry import transform_points
 from .robot import PR2_TORSO_JOINT, RobotModel, robot_urdf
 from .semantic_map import Surface
 from .snapshot import Attachment, WorldSnapshot, _drop_state
@@ -286,6 +288,72 @@ class World(WorldCore):
                 pose = self._book.poses[name]
                 set_base_pose(cid, record.body, record.base_frame, pose.position, pose.orientation)
         return collisions.report(name, out, penetration_tolerance_m, touch_distance_m)
+
+    def probe_contacts(
+        self,
+        object_type: str,
+        pose_in_world: Pose,
+        *,
+        penetration_tolerance_m: float = DEFAULT_PENETRATION_TOLERANCE_M,
+        touch_distance_m: float = DEFAULT_TOUCH_DISTANCE_M,
+    ) -> ContactReport:
+        """Report what an object of ``object_type`` would touch at ``pose_in_world``.
+
+        No body is added: the type's convex hull (a cached collision shape, not a body, so
+        snapshots and copies are unaffected) is tested against the world's bodies, broadphase
+        first. The hull is conservative for concave types (a mug's handle gap is filled).
+        Contacts carry the part name ``"<type> probe"``.
+        """
+        if not isinstance(pose_in_world, Pose):
+            raise InvalidInputError(f"pose_in_world must be a Pose, got {pose_in_world!r}")
+        cid = self._fresh_broadphase()
+        shape_id, hull = self._probe_shape(object_type)
+        points = transform_points(pose_in_world, hull)
+        d = touch_distance_m
+        lo, hi = points.min(axis=0) - d, points.max(axis=0) + d
+        hits = pybullet.getOverlappingObjects(lo.tolist(), hi.tolist(), physicsClientId=cid)
+        part = f"{object_type} probe"
+        out: list[Contact] = []
+        for other, other_link in hits or ():
+            entry = self._book.bodies.get(other)
+            if entry is None:
+                continue
+            found = pybullet.getClosestPoints(
+                bodyA=-1,
+                bodyB=other,
+                distance=d,
+                linkIndexB=other_link,
+                collisionShapeA=shape_id,
+                collisionShapePositionA=pose_in_world.position,
+                collisionShapeOrientationA=pose_in_world.orientation,
+                physicsClientId=cid,
+            )
+            if not found:
+                continue
+            best = min(found, key=lambda q: q[8])
+            distance = float(best[8])
+            out.append(
+                Contact(
+                    part,
+                    entry.category,
+                    entry.name,
+                    entry.link_names[other_link + 1],
+                    distance,
+                    best[6],
+                    distance < -penetration_tolerance_m,
+                )
+            )
+        return collisions.report(part, out, penetration_tolerance_m, touch_distance_m)
+
+    def _probe_shape(self, object_type: str) -> tuple[int, np.ndarray]:
+        cached = self._probes.get(object_type)
+        if cached is None:
+            hull = np.asarray(self.object_types.shape(object_type).points_in_object, dtype=float)
+            shape_id = pybullet.createCollisionShape(
+                pybullet.GEOM_MESH, vertices=hull.tolist(), physicsClientId=self.client_id
+            )
+            cached = self._probes[object_type] = (shape_id, hull)
+        return cached
 
     def robot_collisions(
         self,

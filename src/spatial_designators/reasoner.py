@@ -1,0 +1,206 @@
+"""The spatial reasoner: a projection world, a knowledge base and a resolver, wired together.
+
+>>> from spatial_designators.world import load_scene
+>>> from spatial_designators import SpatialReasoner
+>>> world = load_scene({"environment": "kitchen", "objects": [
+...     {"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]}]})
+>>> reasoner = SpatialReasoner(world, seed=0)
+>>> result = reasoner.resolve("((left-of plate-1) (near plate-1) (for fork-1))")
+>>> result.solutions[0].support
+'kitchen_island_surface'
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+
+from .designators import LocationDesignator, Resolver
+from .designators.description import DescriptionLike
+from .errors import DesignatorResolutionError, InvalidInputError
+from .knowledge import Knowledge, knowledge_facts
+from .pose import Pose
+from .relations.context import RelationContext
+from .relations.rules import install_relation_rules
+
+if TYPE_CHECKING:
+    from .costmaps import LocationCostmap
+    from .world import World
+
+
+@dataclass(frozen=True)
+class Placement:
+    """One solution of a placement designator.
+
+    Attributes:
+        pose_in_world: Where the placed object's frame goes, m / quaternion (x, y, z, w).
+        support: The surface under the pose, or None.
+    """
+
+    pose_in_world: Pose
+    support: str | None
+
+    @property
+    def yaw(self) -> float:
+        """The pose's rotation about z, radians."""
+        return self.pose_in_world.yaw
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"position", "orientation", "yaw", "support"}``."""
+        return {
+            "position": list(self.pose_in_world.position),
+            "orientation": list(self.pose_in_world.orientation),
+            "yaw": self.yaw,
+            "support": self.support,
+        }
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """The first solutions of a designator's chain and what finding them cost.
+
+    Attributes:
+        designator: The designator (its chain holds the solutions).
+        solutions: The solutions found, in chain order.
+        candidates: Candidates generated.
+        rejections: Per validator, candidates rejected.
+        seconds: Wall time, s.
+    """
+
+    designator: LocationDesignator
+    solutions: tuple[Placement, ...]
+    candidates: int
+    rejections: dict[str, int] = field(default_factory=dict)
+    seconds: float = 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        """The JSON shape of ``spatial-designators resolve --json``."""
+        return {
+            "designator": self.designator.description_text(),
+            "solutions": [s.to_json() for s in self.solutions],
+            "candidates": self.candidates,
+            "rejections": dict(self.rejections),
+            "seconds": self.seconds,
+        }
+
+
+class SpatialReasoner:
+    """Resolves location designators against one projection world.
+
+    Args:
+        world: The projection world the relations refer to (never changed by resolving).
+        knowledge: The knowledge base (default: :meth:`Knowledge.default`).
+        seed: Seed (or generator) of every random choice.
+        costmap_extent: ``"world"`` (default): costmaps cover the floor plan of the world's
+            environments (plus 0.1 m), at the knowledge base's resolution; ``"knowledge"``:
+            the knowledge base's ``costmap_size_m`` / ``costmap_origin_m`` (7 x 7 m at
+            (-3.5, -3.5) in the thesis).
+
+    Attributes:
+        resolver: The underlying resolver: register more generators, validators, rules.
+        context: Object and surface queries the rules use.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        knowledge: Knowledge | None = None,
+        *,
+        seed: int | np.random.Generator | None = 0,
+        costmap_extent: Literal["world", "knowledge"] = "world",
+    ) -> None:
+        self.world = world
+        self.knowledge = knowledge if knowledge is not None else Knowledge.default()
+        settings = self.knowledge.settings
+        self.resolver = Resolver(
+            rng=seed, max_consecutive_rejections=settings.max_consecutive_rejections
+        )
+        rb = self.resolver.rule_base
+        rb.remove_module("costmap-defaults")
+        facts = knowledge_facts(self.knowledge)
+        if costmap_extent == "world":
+            facts = [f for f in facts if not f.startswith(("(costmap-size ", "(costmap-origin "))]
+            facts += self._world_extent_facts(settings.costmap_resolution_m)
+        elif costmap_extent != "knowledge":
+            raise InvalidInputError(
+                f"costmap_extent must be 'world' or 'knowledge', got {costmap_extent!r}"
+            )
+        rb.add("\n".join(facts), module="knowledge")
+        self.resolver.costmaps.threshold = settings.costmap_validator_threshold
+        self.context = RelationContext(world, self.knowledge)
+        from .world.predicates import install_world_predicates
+
+        install_world_predicates(rb, world)
+        install_relation_rules(self.resolver, self.context)
+
+    def _world_extent_facts(self, resolution_m: float) -> list[str]:
+        from .world.extent import environment_extent_xy
+
+        xmin, ymin, xmax, ymax = environment_extent_xy(self.world, margin_m=0.1)
+        ox = math.floor(xmin / resolution_m) * resolution_m
+        oy = math.floor(ymin / resolution_m) * resolution_m
+        width = math.ceil((xmax - ox) / resolution_m) * resolution_m
+        height = math.ceil((ymax - oy) / resolution_m) * resolution_m
+        return [f"(costmap-size {width!r} {height!r})", f"(costmap-origin {ox!r} {oy!r})"]
+
+    def location(self, description: DescriptionLike) -> LocationDesignator:
+        """A new location designator resolved by this reasoner."""
+        return LocationDesignator(description, resolver=self.resolver)
+
+    def placement(self, pose: Pose) -> Placement:
+        """Wrap a pose with the surface under it."""
+        surface = self.world.surface_below(pose.x, pose.y)
+        return Placement(pose, None if surface is None else surface.name)
+
+    def resolve(self, description: DescriptionLike | LocationDesignator, n: int = 1) -> Resolution:
+        """Resolve and return the first ``n`` solutions of the designator's chain.
+
+        Raises:
+            DesignatorResolutionError: not even one solution (diagnostics in the message).
+            InvalidInputError: ``n < 1``, or a malformed description.
+        """
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise InvalidInputError(f"n must be an integer >= 1, got {n!r}")
+        start = time.perf_counter()
+        designator = (
+            description
+            if isinstance(description, LocationDesignator)
+            else self.location(description)
+        )
+        solutions = []
+        current: LocationDesignator | None = designator
+        while current is not None and len(solutions) < n:
+            solutions.append(self.placement(current.reference()))
+            if len(solutions) < n:
+                current = current.next_solution()  # type: ignore[assignment]
+        stats = designator.stream.stats if designator.stream is not None else None
+        return Resolution(
+            designator,
+            tuple(solutions),
+            stats.candidates if stats else 0,
+            dict(stats.rejections) if stats else {},
+            time.perf_counter() - start,
+        )
+
+    def costmap(self, description: DescriptionLike | LocationDesignator) -> LocationCostmap:
+        """The merged costmap of a designator.
+
+        Raises:
+            DesignatorResolutionError: no rule gives the designator a costmap.
+        """
+        designator = (
+            description
+            if isinstance(description, LocationDesignator)
+            else self.location(description)
+        )
+        self.resolver.check_keys(designator)
+        cm = self.resolver.costmaps.costmap(designator)
+        if cm is None:
+            raise DesignatorResolutionError(
+                designator.description_text(), 0, {}, "no costmap rule applies"
+            )
+        return cm

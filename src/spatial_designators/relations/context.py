@@ -1,0 +1,186 @@
+"""What the relation rules need to know about objects: references, placed objects, supports.
+
+A :class:`RelationContext` answers from a projection world and a knowledge base:
+
+* a **reference** (``plate-1`` in ``(left-of plate-1)``) must exist in the world; relations
+  are measured from the centre of its bounding box (not its frame origin: scanned meshes
+  have origins centimetres off their centre), and its support is the highest surface under
+  that centre;
+* the **placed object** (``(for fork-1)``) need not exist: its type is the world object's
+  type, else a ``(type T)`` property, else read from its name (``fork-1`` -> ``fork``); its
+  size and padding come from the knowledge base (shape class) and the type's geometry. A
+  relation without ``for`` assumes the knowledge base's default placed size and padding.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from ..errors import InvalidInputError, UnknownNameError
+from ..knowledge import Knowledge, ObjectTypeInfo
+from .sizes import object_size
+
+if TYPE_CHECKING:
+    from ..designators import Designator
+    from ..world import Surface, World
+
+_TYPE_SUFFIX = re.compile(r"^(?P<type>.+?)(?:[-_]\d+)$")
+
+
+@dataclass(frozen=True)
+class ReferenceInfo:
+    """A reference object as the relation rules see it.
+
+    Attributes:
+        name: The object's name.
+        type: Its type.
+        center_xy_in_world: The centre of its bounding box, m.
+        yaw_rad: Its yaw in the world, radians.
+        extents_xy_m: Its bounding box along its own x and y, m.
+        size_m: Its size for near / far radii (shape class rule, reference 5.4), m.
+        padding_m: Its padding, m.
+        support: The surface it stands on, or None.
+    """
+
+    name: str
+    type: str
+    center_xy_in_world: tuple[float, float]
+    yaw_rad: float
+    extents_xy_m: tuple[float, float]
+    size_m: float
+    padding_m: float
+    support: Surface | None
+
+
+@dataclass(frozen=True)
+class PlacedInfo:
+    """The object a location is for (``(for OBJ)``), or the default when there is none.
+
+    Attributes:
+        name: The object's name, or None without ``for``.
+        type: Its type, or None when unknown (no ``for``).
+        type_info: Its knowledge-base entry, or None.
+        size_m: Its size for near / far radii, m.
+        padding_m: Its padding, m.
+        radius_m: Half the diagonal of its footprint: how far it reaches from its centre, m.
+        in_world: Whether it exists in the world (then it is moved, never duplicated).
+    """
+
+    name: str | None
+    type: str | None
+    type_info: ObjectTypeInfo | None
+    size_m: float
+    padding_m: float
+    radius_m: float
+    in_world: bool
+
+    @property
+    def orientation_matters(self) -> bool:
+        """Whether the placed object is aligned with the support edge (fork, knife)."""
+        return self.type_info is not None and self.type_info.orientation_matters
+
+    @property
+    def rotationally_symmetric(self) -> bool:
+        """Whether the placed object's yaw is irrelevant (plate, bowl, cup)."""
+        return self.type_info is not None and self.type_info.rotationally_symmetric
+
+
+def type_from_name(name: str) -> str:
+    """Read a type from an object name: ``fork-1`` -> ``fork``, ``big_plate_2`` -> ``big_plate``."""
+    m = _TYPE_SUFFIX.match(name)
+    return m.group("type") if m else name
+
+
+class RelationContext:
+    """Object and surface queries for the relation rules over one world and knowledge base."""
+
+    def __init__(self, world: World, knowledge: Knowledge) -> None:
+        self.world = world
+        self.knowledge = knowledge
+
+    # --- surfaces ----------------------------------------------------------------------------
+
+    def surface(self, name: str) -> Surface:
+        """The support surface ``name`` (UnknownNameError lists the known ones)."""
+        return self.world.surface(str(name))
+
+    # --- objects -----------------------------------------------------------------------------
+
+    def _type_info(self, type_name: str) -> ObjectTypeInfo:
+        return self.knowledge.object_type(type_name)
+
+    def reference(self, name: object) -> ReferenceInfo:
+        """The reference object ``name``; it must exist in the world."""
+        name = str(name)
+        if name not in self.world.object_names:
+            raise UnknownNameError("reference object", name, self.world.object_names)
+        obj = self.world.object(name)
+        box = obj.box_in_world
+        cx, cy = box.center.position[0], box.center.position[1]
+        ex, ey = (
+            2.0 * obj.box_in_object.half_extents_m[0],
+            2.0 * obj.box_in_object.half_extents_m[1],
+        )
+        info = self._type_info(obj.type)
+        support = self.world.surface_below(cx, cy)
+        if support is not None and support.top_z_m > obj.aabb_in_world.max_m[2] + 1e-3:
+            support = None
+        return ReferenceInfo(
+            name=name,
+            type=obj.type,
+            center_xy_in_world=(float(cx), float(cy)),
+            yaw_rad=obj.pose_in_world.yaw,
+            extents_xy_m=(ex, ey),
+            size_m=object_size(info.shape, (ex, ey), info.handle_size_m),
+            padding_m=info.padding_m,
+            support=support,
+        )
+
+    def placed(self, designator: Designator) -> PlacedInfo:
+        """The placed object of a designator (its ``for`` and ``type`` properties)."""
+        settings = self.knowledge.settings
+        name = designator.get("for")
+        explicit_type = designator.get("type")
+        if name is None and explicit_type is None:
+            s = settings.default_placed_size_m
+            return PlacedInfo(None, None, None, s, settings.default_placed_padding_m, s / 2, False)
+        if name is not None and not isinstance(name, str):
+            raise InvalidInputError(f"(for {name!r}): expected an object name")
+        in_world = name is not None and name in self.world.object_names
+        if in_world:
+            type_name = self.world.object_type(name)
+        elif explicit_type is not None:
+            type_name = str(explicit_type)
+        else:
+            type_name = type_from_name(name)
+        info = self._type_info(type_name)
+        ex, ey = self._extents(type_name, info)
+        return PlacedInfo(
+            name=name,
+            type=type_name,
+            type_info=info,
+            size_m=object_size(info.shape, (ex, ey), info.handle_size_m),
+            padding_m=info.padding_m,
+            radius_m=0.5 * math.hypot(ex, ey),
+            in_world=in_world,
+        )
+
+    def _extents(self, type_name: str, info: ObjectTypeInfo) -> tuple[float, float]:
+        if type_name in self.world.object_types.names:
+            sx, sy, _ = self.world.object_types.size_m(type_name)
+            return (float(sx), float(sy))
+        if info.nominal_extents_m is not None:
+            return (info.nominal_extents_m[0], info.nominal_extents_m[1])
+        raise UnknownNameError(
+            "object type with geometry", type_name, self.world.object_types.names
+        )
+
+    def resting_z(self, placed: PlacedInfo, surface: Surface) -> float:
+        """The z (m) of the placed object's frame when it rests on ``surface`` (0 yaw)."""
+        if placed.type is None or placed.type not in self.world.object_types.names:
+            return surface.top_z_m
+        x, y = surface.center_xy_in_world
+        return self.world.resting_pose(placed.type, x, y, 0.0, surface).z

@@ -1,0 +1,102 @@
+"""``left-of``, ``right-of``, ``in-front-of``, ``behind`` REF: the directional |cos| field.
+
+The viewer stands at the edge of REF's support closest to REF (longer edges preferred,
+cram-reference 5.1) facing into the surface; that edge gives the axis and the half-plane
+(table 5.2) and the field is ``|cos|`` of the angle between the offset from REF and that axis,
+zero on the other half-plane (5.3), in the support's frame. REF is measured from the centre of
+its bounding box. A REF standing on no surface uses the world axes, viewed from the front
+(world -x), as in CRAM HEAD.
+
+Beyond the thesis: ``(viewpoint V)`` with V an object name, ``robot``, or a point ``(x y)``
+defines the directions from a viewer at V looking at REF instead
+(:func:`~spatial_designators.relations.viewpoint.viewpoint_axis`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..costmaps import FunctionCost
+from ..errors import InvalidInputError
+from .context import RelationContext
+from .geometry import closest_edge, directional_field, relation_axis
+from .viewpoint import viewpoint_axis
+
+if TYPE_CHECKING:
+    from ..designators import Designator, Resolver
+
+MODULE = "relations.directional"
+DIRECTIONS = ("left-of", "right-of", "in-front-of", "behind")
+#: CRAM 2012 "field-generator" score.
+FIELD_SCORE = 7.0
+
+RULES = """
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (?relation ?ref))
+    (member ?relation (left-of right-of in-front-of behind))
+    (costmap ?cm)
+    (costmap-add-function ?_ (directional-field ?relation ?ref ?d) ?cm))
+"""
+
+
+def viewer_xy(ctx: RelationContext, viewpoint: object) -> tuple[float, float]:
+    """The (x, y) of a ``(viewpoint V)`` value: an object, ``robot``, or a point (m)."""
+    if isinstance(viewpoint, tuple) and len(viewpoint) in (2, 3):
+        try:
+            x, y = float(viewpoint[0]), float(viewpoint[1])
+        except (TypeError, ValueError) as e:
+            raise InvalidInputError(f"(viewpoint {viewpoint!r}): expected (x y)") from e
+        return (x, y)
+    if viewpoint == "robot":
+        if ctx.world.robot is None:
+            raise InvalidInputError("(viewpoint robot): the world has no robot")
+        base = ctx.world.robot_base
+        return (float(base[0]), float(base[1]))
+    if isinstance(viewpoint, str):
+        return ctx.reference(viewpoint).center_xy_in_world
+    raise InvalidInputError(f"(viewpoint {viewpoint!r}): expected an object name, robot, or (x y)")
+
+
+def field_frame(
+    ctx: RelationContext, relation: str, ref_name: str, designator: Designator
+) -> tuple[tuple[float, float], float, str, str]:
+    """``(ref_xy, frame_yaw, axis, predicate)`` of a directional relation."""
+    ref = ctx.reference(ref_name)
+    viewpoint = designator.get("viewpoint")
+    if viewpoint is not None:
+        frame_yaw, axis, predicate = viewpoint_axis(
+            relation, viewer_xy(ctx, viewpoint), ref.center_xy_in_world
+        )
+        return ref.center_xy_in_world, float(frame_yaw), axis, predicate
+    if ref.support is None:
+        axis, predicate = relation_axis(relation, "front")
+        return ref.center_xy_in_world, 0.0, axis, predicate
+    s = ref.support
+    edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
+    axis, predicate = relation_axis(relation, edge)
+    return ref.center_xy_in_world, s.yaw_rad, axis, predicate
+
+
+def field(
+    ctx: RelationContext, relation: str, ref_name: str, designator: Designator
+) -> FunctionCost:
+    """The directional field of ``(relation ref_name)`` as a cost function."""
+    if designator.get("for") == ref_name:
+        raise InvalidInputError(f"({relation} {ref_name}) relates '{ref_name}' to itself")
+    ref_xy, yaw, axis, predicate = field_frame(ctx, relation, ref_name, designator)
+    threshold = ctx.knowledge.settings.directional_field_threshold
+
+    def values(x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        return directional_field(x_m, y_m, ref_xy, yaw, axis, predicate, threshold)
+
+    return FunctionCost(f"{relation}-{ref_name}", FIELD_SCORE, values)
+
+
+def install(resolver: Resolver, ctx: RelationContext) -> None:
+    """Register the factories and clauses of this module."""
+    rb = resolver.rule_base
+    rb.register("directional-field", lambda r, ref, d: field(ctx, r, ref, d))
+    rb.add(RULES, module=MODULE)
+    resolver.register_keys("location", (*DIRECTIONS, "viewpoint"))

@@ -1,0 +1,109 @@
+"""``(for OBJ)``: the orientation of the placed object (cram-reference 8.2).
+
+If OBJ's orientation matters (fork, knife in the thesis knowledge), its yaw is aligned with the
+edge of the support closest to the relation's reference object (the plate): the object's x axis
+points from that edge into the surface, tried at the knowledge base's orientation samples
+(base, +10, -10 degrees). With ``(on SURFACE)`` and no reference, the edge closest to each
+sampled cell is used. Every other object keeps yaw 0 (rotationally symmetric ones, or ones whose
+orientation does not matter). ``(viewpoint V)`` aligns the object with the viewer's line of sight
+instead.
+
+The size, padding and resting height the placed object contributes are used by the other rule
+modules (:class:`~spatial_designators.relations.context.RelationContext`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from ..costmaps.generators import yaw_offsets
+from ..pose import Quaternion, normalize_angle, quaternion_from_yaw
+from .context import RelationContext
+from .geometry import closest_edge
+from .orientation import edge_yaw
+from .rules_directional import viewer_xy
+
+if TYPE_CHECKING:
+    from ..costmaps.typing import OrientationGenerator
+    from ..designators import Designator, Resolver
+
+MODULE = "relations.placed"
+
+RULES = """
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (?relation ?ref))
+    (relation-key ?relation)
+    (placed-orientation-matters ?d)
+    (costmap ?cm)
+    (costmap-add-orientation-generator (reference-aligned-orientation ?ref ?d) ?cm))
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (on ?surface))
+    (not (and (desig-prop ?d (?relation ?_)) (relation-key ?relation)))
+    (placed-orientation-matters ?d)
+    (costmap ?cm)
+    (costmap-add-orientation-generator (surface-aligned-orientation ?surface ?d) ?cm))
+"""
+
+
+def _sampled(ctx: RelationContext, base_yaw: float) -> list[Quaternion]:
+    s = ctx.knowledge.settings
+    offsets = yaw_offsets(s.relation_orientation_samples, s.relation_orientation_step_rad)
+    return [quaternion_from_yaw(normalize_angle(base_yaw + d)) for d in offsets]
+
+
+def reference_aligned(
+    ctx: RelationContext, ref_name: str, designator: Designator
+) -> OrientationGenerator:
+    """Yaws aligned with the support edge closest to the reference (same for every cell)."""
+    ref = ctx.reference(ref_name)
+    viewpoint = designator.get("viewpoint")
+    if viewpoint is not None:
+        vx, vy = viewer_xy(ctx, viewpoint)
+        rx, ry = ref.center_xy_in_world
+        base = math.atan2(ry - vy, rx - vx)  # the viewer's line of sight
+    elif ref.support is not None:
+        s = ref.support
+        edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
+        base = s.yaw_rad + edge_yaw(edge)
+    else:
+        base = 0.0
+    orientations = _sampled(ctx, base)
+
+    def generate(x_m: float, y_m: float, previous: list[Quaternion]) -> list[Quaternion]:
+        return previous if previous else list(orientations)
+
+    return generate
+
+
+def surface_aligned(
+    ctx: RelationContext, surface_name: str, designator: Designator
+) -> OrientationGenerator:
+    """Yaws aligned with the surface edge closest to each sampled cell."""
+    s = ctx.surface(surface_name)
+
+    def generate(x_m: float, y_m: float, previous: list[Quaternion]) -> list[Quaternion]:
+        if previous:
+            return previous
+        edge = closest_edge((x_m, y_m), s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
+        return _sampled(ctx, s.yaw_rad + edge_yaw(edge))
+
+    return generate
+
+
+def install(resolver: Resolver, ctx: RelationContext) -> None:
+    """Register the factories and clauses of this module."""
+    rb = resolver.rule_base
+    rb.register("reference-aligned-orientation", lambda r, d: reference_aligned(ctx, r, d))
+    rb.register("surface-aligned-orientation", lambda s, d: surface_aligned(ctx, s, d))
+
+    def orientation_matters(d: Designator) -> bool:
+        placed = ctx.placed(d)
+        return placed.orientation_matters and not placed.rotationally_symmetric
+
+    rb.register("placed-orientation-matters?", orientation_matters)
+    rb.add(
+        "(<- (placed-orientation-matters ?d) (py-pred placed-orientation-matters? ?d))",
+        module=MODULE,
+    )
+    rb.add(RULES, module=MODULE)

@@ -1,0 +1,99 @@
+"""``(context table-setting) (object-count N) (on SURFACE) (for OBJ)``: place slots.
+
+The slot points of cram-reference 5.5 (the HEAD algorithm, our kitchen's knowledge values)
+spread N places along the two long edges of the surface; the cost function is non-zero within
+the position-deviation radius of each slot point. Departure, documented: inside each disc the
+value falls linearly from 1 at the slot point to 0.5 at the rim (CRAM: a flat 1), so that the
+priority sampler proposes the slot centres first while random sampling still covers the disc.
+"""
+
+from __future__ import annotations
+
+import numbers
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..costmaps import FunctionCost
+from ..errors import InvalidInputError, UnknownNameError
+from .context import RelationContext
+from .slots import slot_points, support_points_to_world
+
+if TYPE_CHECKING:
+    from ..designators import Designator, Resolver
+
+MODULE = "relations.table-setting"
+CONTEXTS = ("table-setting",)
+#: CRAM 2012 "slot-generator" score.
+SLOT_SCORE = 5.0
+#: Hard cap on object-count before the slot rule caps it to what fits.
+MAX_OBJECT_COUNT = 10_000
+
+RULES = """
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (context ?_))
+    (costmap ?cm)
+    (costmap-add-function ?_ (table-setting-slots ?d) ?cm))
+"""
+
+
+def object_count(designator: Designator) -> int:
+    """The designator's ``(object-count N)``, validated (1 <= N <= 10,000)."""
+    n = designator.get("object-count")
+    if n is None:
+        raise InvalidInputError("(context table-setting) needs (object-count N)")
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral):
+        raise InvalidInputError(f"(object-count {n!r}): must be a whole number >= 1")
+    if not 1 <= int(n) <= MAX_OBJECT_COUNT:
+        raise InvalidInputError(f"(object-count {n}): must be between 1 and {MAX_OBJECT_COUNT}")
+    return int(n)
+
+
+def slots_in_world(ctx: RelationContext, designator: Designator) -> tuple[np.ndarray, float]:
+    """The slot points ``(N, 2)`` in the world (m) and the disc radius (m)."""
+    surface_name = designator.get("on")
+    if surface_name is None:
+        raise InvalidInputError("(context table-setting) needs (on SURFACE)")
+    surface = ctx.surface(surface_name)
+    placed = ctx.placed(designator)
+    info = ctx.knowledge.table_setting(surface.name, placed.type or "default")
+    points = slot_points(
+        surface.size_xy_m,
+        info.paddings,
+        object_count(designator),
+        info.min_slot_size_m,
+        info.max_slot_size_m,
+        info.preferred_side,
+    )
+    world = support_points_to_world(points, surface.center_xy_in_world, surface.yaw_rad)
+    return world, info.position_deviation_threshold_m
+
+
+def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:
+    """The slot cost function of a table-setting designator."""
+    context = designator.get("context")
+    if context not in CONTEXTS:
+        raise UnknownNameError("context", context, CONTEXTS)
+    points, radius = slots_in_world(ctx, designator)
+    px, py = points[:, 0], points[:, 1]
+
+    def values(x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        best = None
+        for sx, sy in zip(px, py, strict=True):
+            d = np.sqrt((x_m - sx) ** 2 + (y_m - sy) ** 2)
+            v = np.where(d <= radius, 1.0 - 0.5 * d / radius, 0.0)
+            best = v if best is None else np.maximum(best, v)
+        return best
+
+    bounds = (px.min() - radius, py.min() - radius, px.max() + radius, py.max() + radius)
+    return FunctionCost(
+        f"table-setting-{designator.get('on')}", SLOT_SCORE, values, bounds_xy_m=bounds
+    )
+
+
+def install(resolver: Resolver, ctx: RelationContext) -> None:
+    """Register the factories and clauses of this module."""
+    rb = resolver.rule_base
+    rb.register("table-setting-slots", lambda d: slots(ctx, d))
+    rb.add(RULES, module=MODULE)
+    resolver.register_keys("location", ("context", "object-count"))

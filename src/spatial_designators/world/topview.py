@@ -1,0 +1,81 @@
+"""A schematic top view of a world, drawn with opencv over a costmap grid's extent.
+
+Furniture (environment collision boxes above the floor) is grey, support surfaces are light
+wood with an outline, household objects dark blue (their oriented footprints), the robot's
+base a green square with a line for its heading. +x points right and +y up, matching
+:func:`spatial_designators.costmaps.render_png`'s backgrounds.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ..costmaps import Grid
+    from .world import World
+
+_FLOOR = (235, 235, 235)
+_FURNITURE = (150, 150, 150)
+_SURFACE = (170, 205, 230)
+_SURFACE_EDGE = (60, 90, 120)
+_OBJECT = (140, 60, 20)
+_ROBOT = (60, 160, 60)
+#: Half the PR2 base footprint side, m.
+PR2_BASE_HALF_SIDE_M = 0.335
+
+
+def top_view(world: World, grid: Grid, pixels_per_cell: float = 1.0) -> np.ndarray:
+    """Draw ``world`` over ``grid``'s extent; return an ``(H, W, 3)`` uint8 BGR image.
+
+    Args:
+        world: The world to draw (not changed).
+        grid: The extent: H = rows * pixels_per_cell, W = cols * pixels_per_cell.
+        pixels_per_cell: Image pixels per grid cell (> 0).
+    """
+    import cv2
+
+    rows, cols = grid.shape
+    height, width = max(1, round(rows * pixels_per_cell)), max(1, round(cols * pixels_per_cell))
+    image = np.empty((height, width, 3), dtype=np.uint8)
+    image[:] = _FLOOR
+    ox, oy = grid.origin_xy_m
+    px_per_m = pixels_per_cell / grid.resolution_m
+
+    def to_pixels(points_xy: np.ndarray) -> np.ndarray:
+        u = (points_xy[:, 0] - ox) * px_per_m
+        v = height - (points_xy[:, 1] - oy) * px_per_m
+        return np.round(np.stack([u, v], axis=1)).astype(np.int32)
+
+    for env_name in world.environments:
+        env = world.environment(env_name)
+        for link_name in env.links:
+            for box in env.link_boxes(link_name):
+                corners = box.corners()
+                if corners[:, 2].max() < 0.05:  # the floor
+                    continue
+                hull = cv2.convexHull(to_pixels(corners[:, :2]))
+                cv2.fillConvexPoly(image, hull, _FURNITURE)
+    for surface in world.surfaces.values():
+        pts = to_pixels(np.asarray(surface.corners_xy_in_world(), dtype=float))
+        cv2.fillConvexPoly(image, pts, _SURFACE)
+        cv2.polylines(image, [pts], True, _SURFACE_EDGE, 1)
+    for name in world.object_names:
+        corners = world.object(name).box_in_world.corners()
+        cv2.fillConvexPoly(image, cv2.convexHull(to_pixels(corners[:, :2])), _OBJECT)
+    if world.robot is not None:
+        x, y, yaw = world.robot_base
+        c, s = math.cos(yaw), math.sin(yaw)
+        h = PR2_BASE_HALF_SIDE_M
+        square = np.array(
+            [
+                [x + c * a - s * b, y + s * a + c * b]
+                for a, b in ((h, h), (-h, h), (-h, -h), (h, -h))
+            ]
+        )
+        cv2.polylines(image, [to_pixels(square)], True, _ROBOT, 2)
+        tip = to_pixels(np.array([[x, y], [x + c * h, y + s * h]]))
+        cv2.line(image, tuple(tip[0]), tuple(tip[1]), _ROBOT, 2)
+    return image
