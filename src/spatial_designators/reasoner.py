@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from .designators import LocationDesignator, Resolver
+from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
 from .errors import DesignatorResolutionError, InvalidInputError
 from .knowledge import Knowledge, knowledge_facts
@@ -39,10 +40,17 @@ class Placement:
     Attributes:
         pose_in_world: Where the placed object's frame goes, m / quaternion (x, y, z, w).
         support: The surface under the pose, or None.
+        base: When reachability was checked: the robot base pose ``(x, y, yaw)`` (m, rad)
+            from which the pose is reached.
+        arm: When reachability was checked: ``"left"`` or ``"right"``.
+        joint_positions: When reachability was checked: the arm's joint values, rad.
     """
 
     pose_in_world: Pose
     support: str | None
+    base: tuple[float, float, float] | None = None
+    arm: str | None = None
+    joint_positions: tuple[float, ...] | None = None
 
     @property
     def yaw(self) -> float:
@@ -50,13 +58,18 @@ class Placement:
         return self.pose_in_world.yaw
 
     def to_json(self) -> dict[str, Any]:
-        """``{"position", "orientation", "yaw", "support"}``."""
-        return {
+        """The JSON form; ``"base"`` and ``"arm"`` appear when reachability was checked."""
+        out: dict[str, Any] = {
             "position": list(self.pose_in_world.position),
             "orientation": list(self.pose_in_world.orientation),
             "yaw": self.yaw,
             "support": self.support,
         }
+        if self.base is not None:
+            out["base"] = list(self.base)
+        if self.arm is not None:
+            out["arm"] = self.arm
+        return out
 
 
 @dataclass(frozen=True)
@@ -136,6 +149,21 @@ class SpatialReasoner:
 
         install_world_predicates(rb, world)
         install_relation_rules(self.resolver, self.context)
+        self._notes: weakref.WeakKeyDictionary[Designator, dict[Pose, dict[str, Any]]] = (
+            weakref.WeakKeyDictionary()
+        )
+
+    def annotate(self, designator: Designator, pose: Pose, **info: Any) -> None:
+        """Attach facts a validator found about a candidate (e.g. ``base=..., arm=...``).
+
+        :meth:`placement` copies them into the :class:`Placement` of that solution; keys
+        must be :class:`Placement` fields.
+        """
+        self._notes.setdefault(designator.first(), {}).setdefault(pose, {}).update(info)
+
+    def notes(self, designator: Designator, pose: Pose) -> dict[str, Any]:
+        """What validators attached to ``pose`` as a candidate of ``designator``'s chain."""
+        return dict(self._notes.get(designator.first(), {}).get(pose, {}))
 
     def _world_extent_facts(self, resolution_m: float) -> list[str]:
         from .world.extent import environment_extent_xy
@@ -151,10 +179,11 @@ class SpatialReasoner:
         """A new location designator resolved by this reasoner."""
         return LocationDesignator(description, resolver=self.resolver)
 
-    def placement(self, pose: Pose) -> Placement:
-        """Wrap a pose with the surface under it."""
+    def placement(self, pose: Pose, designator: Designator | None = None) -> Placement:
+        """Wrap a solution pose with the surface under it and the validators' notes."""
         surface = self.world.surface_below(pose.x, pose.y)
-        return Placement(pose, None if surface is None else surface.name)
+        notes = self.notes(designator, pose) if designator is not None else {}
+        return Placement(pose, None if surface is None else surface.name, **notes)
 
     def resolve(self, description: DescriptionLike | LocationDesignator, n: int = 1) -> Resolution:
         """Resolve and return the first ``n`` solutions of the designator's chain.
@@ -174,7 +203,7 @@ class SpatialReasoner:
         solutions = []
         current: LocationDesignator | None = designator
         while current is not None and len(solutions) < n:
-            solutions.append(self.placement(current.reference()))
+            solutions.append(self.placement(current.reference(), current))
             if len(solutions) < n:
                 current = current.next_solution()  # type: ignore[assignment]
         stats = designator.stream.stats if designator.stream is not None else None
