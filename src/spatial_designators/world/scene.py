@@ -67,7 +67,7 @@ def _number(value: Any, where: str) -> float:
 
 def _numbers(value: Any, where: str, lengths: tuple[int, ...]) -> list[float]:
     wanted = " or ".join(str(n) for n in lengths)
-    if not isinstance(value, list) or len(value) not in lengths:
+    if not isinstance(value, (list, tuple)) or len(value) not in lengths:
         raise SceneFileError(where, f"must be a list of {wanted} numbers, got {value!r}")
     return [_number(v, f"{where}[{i}]") for i, v in enumerate(value)]
 

@@ -1,0 +1,79 @@
+"""Benchmark: resolving the thesis designators on the built-in kitchen at 1 cm.
+
+Prints one JSON object of medians (ms): each thesis designator's first solution on an
+empty island (only the reference plate), and 3 forks + 3 knives placed one after another
+around one plate with priority sampling (the thesis's Figure 11.1). Run:
+``python bench/resolve.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+
+from spatial_designators import SpatialReasoner
+from spatial_designators.world import load_scene
+
+ISLAND = "kitchen_island_surface"
+DESIGNATORS = {
+    "plate": f"((on {ISLAND}) (context table-setting) (object-count 4) (for plate-2))",
+    "cup": f"((right-of plate-1) (behind plate-1) (near plate-1) (for cup-1) (on {ISLAND}))",
+    "mug": f"((right-of plate-1) (behind plate-1) (near plate-1) (for mug-1) (on {ISLAND}))",
+    "fork": f"((left-of plate-1) (near plate-1) (for fork-1) (on {ISLAND}))",
+    "knife": f"((right-of plate-1) (near plate-1) (for knife-1) (on {ISLAND}))",
+    "far": f"((right-of plate-1) (far-from plate-1) (for plate-2) (on {ISLAND}))",
+}
+REPEATS = 60
+WARMUP = 5
+
+
+def median_ms(fn, repeats: int = REPEATS) -> float:
+    for _ in range(WARMUP):
+        fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return 1000.0 * statistics.median(times)
+
+
+def main() -> None:
+    world = load_scene(
+        {
+            "environment": "kitchen",
+            "objects": [{"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]}],
+        }
+    )
+    reasoner = SpatialReasoner(world, seed=0)
+    out: dict[str, object] = {}
+    for key, description in DESIGNATORS.items():
+        out[f"{key}_ms"] = round(median_ms(lambda d=description: reasoner.resolve(d)), 3)
+
+    snapshot = world.snapshot()
+    candidates: list[int] = []
+
+    def six_cutlery() -> None:
+        world.restore(snapshot)
+        total = 0
+        for i in range(1, 4):
+            for kind, relation in (("fork", "left-of"), ("knife", "right-of")):
+                name = f"{kind}-{i}"
+                d = f"(({relation} plate-1) (near plate-1) (for {name}) (on {ISLAND}))"
+                result = reasoner.resolve(d)
+                total += result.candidates
+                world.add_object(name, kind, result.solutions[0].pose_in_world)
+        candidates.append(total)
+
+    out["six_cutlery_ms"] = round(median_ms(six_cutlery, repeats=20), 3)
+    out["six_cutlery_candidates"] = statistics.median(candidates)
+    world.restore(snapshot)
+    out["targets_ms"] = {"each_designator": 5.0, "six_cutlery": 50.0}
+    out["resolution_m"] = reasoner.knowledge.settings.costmap_resolution_m
+    world.close()
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()

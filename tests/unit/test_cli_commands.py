@@ -1,0 +1,94 @@
+"""The inspect, resolve and costmap commands: JSON contracts and exit codes."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from spatial_designators.cli import main
+
+FORK = "((left-of plate-1) (near plate-1) (for fork-1) (on kitchen_island_surface))"
+
+
+@pytest.fixture
+def scene(tmp_path):
+    path = tmp_path / "scene.json"
+    path.write_text(
+        json.dumps(
+            {
+                "environment": "kitchen",
+                "objects": [{"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]}],
+            }
+        )
+    )
+    return str(path)
+
+
+def test_inspect_json_contract(scene, capsys):
+    assert main(["inspect", scene, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data) == {"surfaces", "objects", "robot"}
+    island = next(s for s in data["surfaces"] if s["name"] == "kitchen_island_surface")
+    assert set(island) == {"name", "center", "yaw", "size", "top_z"}
+    assert island["top_z"] == pytest.approx(0.861, abs=0.005)
+    (plate,) = data["objects"]
+    assert set(plate) == {"name", "type", "position", "orientation", "yaw", "aabb"}
+    assert plate["aabb"][0][2] == pytest.approx(0.861, abs=1e-3)
+    assert data["robot"] is None
+
+
+def test_inspect_builtin_kitchen_text(capsys):
+    assert main(["inspect"]) == 0
+    assert "kitchen_island_surface" in capsys.readouterr().out
+
+
+def test_resolve_json_contract(scene, capsys):
+    assert main(["resolve", scene, FORK, "--n", "3", "--json", "--seed", "1"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["designator"] == FORK
+    assert len(data["solutions"]) == 3
+    for s in data["solutions"]:
+        assert set(s) >= {"position", "orientation", "yaw", "support"}
+        assert s["support"] == "kitchen_island_surface"
+        assert s["position"][1] < 1.5  # left of the plate, seen from the island's back edge
+    assert len({(tuple(s["position"]), s["yaw"]) for s in data["solutions"]}) == 3
+    assert isinstance(data["candidates"], int) and data["candidates"] >= 3
+    assert isinstance(data["rejections"], dict) and data["seconds"] > 0
+
+
+def test_resolve_text_output(scene, capsys):
+    assert main(["resolve", scene, FORK]) == 0
+    assert "kitchen_island_surface" in capsys.readouterr().out
+
+
+def test_resolve_exit_codes(scene, capsys):
+    assert main(["resolve", scene, "((left-of plate-1) (right-of plate-1) (for fork-1))"]) == 3
+    err = capsys.readouterr().err
+    assert "unable to resolve" in err and "left-of-plate-1" in err
+    assert main(["resolve", scene, "((left-of plate-1)"]) == 2
+    assert "line 1" in capsys.readouterr().err
+    assert main(["resolve", scene, "((left-of plate-7) (for fork-1))"]) == 2
+    assert "plate-7" in capsys.readouterr().err
+    assert main(["resolve", "/nonexistent/scene.json", FORK]) == 2
+
+
+def test_bad_scene_exit_code(tmp_path, capsys):
+    path = tmp_path / "bad.json"
+    path.write_text(
+        json.dumps(
+            {
+                "environment": "kitchen",
+                "objects": [{"name": "p", "type": "plat", "position": [0, 0]}],
+            }
+        )
+    )
+    assert main(["inspect", str(path), "--json"]) == 2
+    assert "objects[0].type" in capsys.readouterr().err
+
+
+def test_costmap_picture(scene, tmp_path, capsys):
+    out = tmp_path / "fork.png"
+    assert main(["costmap", scene, FORK, "--out", str(out)]) == 0
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 1000
