@@ -13,7 +13,7 @@ def test_readme_python_blocks_run(capsys):
     assert len(blocks) >= 3
     namespace: dict[str, object] = {}
     for block in blocks:
-        exec(compile(block, str(README), "exec"), namespace)  # noqa: S102
+        exec(compile(block, str(README), "exec"), namespace)
     out = capsys.readouterr().out
     assert "kitchen_island_surface" in out
     world = namespace.get("world")
