@@ -38,7 +38,7 @@ LOCATION_KEYS = (
     "name",
     "type",
 )
-OBJECT_KEYS = ("name", "type", "at", "pose", "color", "part-of", "urdf-name")
+OBJECT_KEYS = ("name", "type", "at", "on", "pose", "color", "part-of", "urdf-name")
 ACTION_KEYS = ("type", "to", "obj", "object", "location", "arm", "target")
 
 _GROUNDING_RULES = """

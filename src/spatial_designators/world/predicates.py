@@ -12,6 +12,11 @@ its unbound arguments lazily:
 * ``(contact ?a ?b)``: household objects ``?a`` and ``?b`` touch or penetrate;
 * ``(above ?a ?b)``: ``?a``'s lowest point is at or above ``?b``'s highest (1 cm tolerance)
   and their footprints (world AABBs) overlap in x and y.
+
+Object designators are grounded in the world by ``object-grounding`` clauses
+(:data:`OBJECT_GROUNDING_RULES`): the solutions of ``((type plate) (on sink_area_surface))`` are
+the names of the objects that match every property (``name``, ``type``, ``on``), in the
+world's order.
 """
 
 from __future__ import annotations
@@ -29,6 +34,15 @@ if TYPE_CHECKING:
 SUPPORT_TOLERANCE_M = 0.01
 #: Height tolerance (m) of ``above``.
 ABOVE_TOLERANCE_M = 0.01
+
+
+OBJECT_GROUNDING_RULES = """
+(<- (object-grounding ?d ?name)
+    (object ?name)
+    (forall (desig-prop ?d (name ?n)) (== ?n ?name))
+    (forall (desig-prop ?d (type ?t)) (object-type ?name ?t))
+    (forall (desig-prop ?d (on ?s)) (supported-by ?name ?s)))
+"""
 
 
 def _pose_term(pose: Pose) -> tuple[Any, ...]:
@@ -118,3 +132,5 @@ def install_world_predicates(rb: RuleBase, world: World) -> None:
     rb.define("supporting-surface", supported_by, arity=2)
     rb.define("contact", pairs(in_contact), arity=2)
     rb.define("above", pairs(lambda a, b: is_above(world, a, b)), arity=2)
+    rb.remove_module("world-objects")
+    rb.add(OBJECT_GROUNDING_RULES, module="world-objects")

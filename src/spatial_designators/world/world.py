@@ -289,6 +289,56 @@ class World(WorldCore):
                 set_base_pose(cid, record.body, record.base_frame, pose.position, pose.orientation)
         return collisions.report(name, out, penetration_tolerance_m, touch_distance_m)
 
+    def settle(
+        self,
+        names: Sequence[str] | None = None,
+        duration_s: float = 0.25,
+        time_step_s: float = 1 / 240,
+    ) -> dict[str, float]:
+        """Simulate gravity for ``duration_s`` and report how far each object moved, m.
+
+        A stability check: objects resting properly move less than a few millimetres. Objects
+        held by the robot stay put and the robot takes no part (it is moved out of the way for
+        the simulation). The world is restored exactly afterwards.
+
+        Args:
+            names: The objects to report (default: all that are not held).
+            duration_s: Simulated time, s (at most 5 s).
+            time_step_s: The physics step, s.
+        """
+        duration = _finite(duration_s, "duration_s")
+        step = _finite(time_step_s, "time_step_s")
+        if not (0.0 < duration <= 5.0 and 0.0 < step <= duration):
+            raise InvalidInputError(
+                f"need 0 < time_step_s <= duration_s <= 5, got {time_step_s!r}, {duration_s!r}"
+            )
+        held = set(self._book.attachments)
+        if names is None:
+            names = [n for n in self._book.objects if n not in held]
+        records = [self._record(n) for n in names]
+        cid = self.client_id
+        snap = self.snapshot()
+        try:
+            robot = self._book.robot
+            if robot is not None:
+                set_base_pose(cid, robot.body, robot.base_frame, (0.0, 0.0, -1.0e3), (0, 0, 0, 1))
+            pybullet.setGravity(0.0, 0.0, -9.81, physicsClientId=cid)
+            pybullet.setTimeStep(step, physicsClientId=cid)
+            start = {
+                r.name: pybullet.getBasePositionAndOrientation(r.body, physicsClientId=cid)[0]
+                for r in records
+            }
+            for _ in range(max(1, round(duration / step))):
+                pybullet.stepSimulation(physicsClientId=cid)
+            moved = {}
+            for r in records:
+                end = pybullet.getBasePositionAndOrientation(r.body, physicsClientId=cid)[0]
+                moved[r.name] = float(np.linalg.norm(np.subtract(end, start[r.name])))
+        finally:
+            pybullet.setGravity(0.0, 0.0, 0.0, physicsClientId=cid)
+            self.restore(snap)
+        return moved
+
     def probe_contacts(
         self,
         object_type: str,

@@ -1,0 +1,70 @@
+"""Stability checks in a robot-free mirror of a world (cheap physics).
+
+Simulating gravity in a world that holds the PR2 costs about ten times more than without it (its
+90 links take part in every step), and the robot has no business in a check of whether a plate
+rests on a counter. A :class:`StabilityChecker` keeps a second world with the same environments
+and the same household objects (those not held by the robot), brought up to date before each
+check, and runs :meth:`World.settle` there. The checked world is never touched.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .world import World
+
+#: Displacement under which an object counts as stable, m.
+STABLE_DISPLACEMENT_M = 0.01
+
+
+class StabilityChecker:
+    """Physics checks for the objects of ``world``, run in a private robot-free mirror.
+
+    Close it (or use it as a context manager) to release the mirror's pybullet client.
+    """
+
+    def __init__(self, world: World) -> None:
+        from .world import World
+
+        self._world = world
+        self._mirror = World(object_types=world.object_types, visual_shapes=False)
+        for name in world.environments:
+            self._mirror.add_environment(world.environment(name), name=name)
+
+    def __enter__(self) -> StabilityChecker:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Release the mirror world."""
+        self._mirror.close()
+
+    def _sync(self) -> None:
+        world, mirror = self._world, self._mirror
+        held = set(world.attachments)
+        wanted = {n for n in world.object_names if n not in held}
+        for name in mirror.object_names:
+            if name not in wanted or mirror.object_type(name) != world.object_type(name):
+                mirror.remove_object(name)
+        for name in wanted:
+            pose = world.object_pose(name)
+            if name in mirror.object_names:
+                if mirror.object_pose(name) != pose:
+                    mirror.move_object(name, pose)
+            else:
+                mirror.add_object(name, world.object_type(name), pose)
+
+    def displacements(
+        self, names: Sequence[str] | None = None, duration_s: float = 0.2
+    ) -> dict[str, float]:
+        """How far (m) each named object (default: all not held) moves in ``duration_s``."""
+        self._sync()
+        return self._mirror.settle(names, duration_s)
+
+    def is_stable(self, name: str, duration_s: float = 0.2) -> bool:
+        """Whether object ``name`` moves less than 1 cm under gravity."""
+        return self.displacements([name], duration_s)[name] < STABLE_DISPLACEMENT_M
