@@ -82,7 +82,7 @@ def test_handles_orientation_and_symmetry(kb):
         "knife",
     }
     symmetric = {t for t in kb.known_types() if kb.object_type(t).rotationally_symmetric}
-    assert symmetric == {"plate", "bowl", "cup"}
+    assert symmetric == {"plate", "bowl", "cup", "bottle"}
 
 
 def test_nominal_extents_match_the_tableware_models(kb):

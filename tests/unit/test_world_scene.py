@@ -92,7 +92,7 @@ PLATE = {"name": "p", "type": "plate", "position": [-1.1, 1.5]}
         (
             _objects(PLATE, {**PLATE, "name": "q"}, {**PLATE, "name": "r", "type": "plat"}),
             "objects[2].type",
-            "unknown type 'plat'; did you mean 'plate'? known: bowl",
+            "unknown type 'plat'; did you mean 'plate'? known: bottle, bowl",
         ),
         (_objects({"name": "p", "type": "plate"}), "objects[0].position", "missing"),
         (_objects({**PLATE, "position": [1.0]}), "objects[0].position", "2 or 3"),

@@ -27,7 +27,17 @@ from .meshes import mesh_hull_points
 from .semantic_map import geometry_points
 from .urdf import PackageMap, UrdfModel, read_urdf
 
-BUILTIN_TYPES: tuple[str, ...] = ("plate", "cup", "mug", "bowl", "fork", "knife", "spoon")
+BUILTIN_TYPES: tuple[str, ...] = (
+    "plate",
+    "cup",
+    "mug",
+    "bowl",
+    "fork",
+    "knife",
+    "spoon",
+    "cereal",
+    "bottle",
+)
 
 
 def data_urdf_dir() -> Path:

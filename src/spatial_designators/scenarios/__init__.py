@@ -1,0 +1,1 @@
+"""Scenarios: the thesis's table setting in projection, its pictures and reports."""
