@@ -89,6 +89,44 @@ def _cmd_costmap(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_table_setting(args: argparse.Namespace) -> int:
+    from .scenarios.table_setting import (
+        TableSetting,
+        TableSettingConfig,
+        kitchen_scene,
+        write_outputs,
+    )
+    from .world import load_scene
+
+    config = TableSettingConfig(
+        sets=args.sets,
+        seed=args.seed,
+        sampler=args.sampler,
+        clutter=args.clutter,
+        table=args.table,
+        counter=args.counter,
+        cup_type=args.cup,
+        stop_on_failure=args.stop_on_failure,
+    )
+    world = load_scene(args.scene) if args.scene else load_scene(kitchen_scene())
+    with world:
+        run = TableSetting(
+            world,
+            config,
+            progress=lambda line: print(line, file=sys.stderr, flush=True),
+            pictures_dir=args.out,
+        )
+        report = run.run()
+        if args.out:
+            written = write_outputs(run, report, args.out)
+            print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(report.to_json(), indent=2))
+    else:
+        print(report.summary())
+    return EXIT_OK if report.success else EXIT_UNRESOLVED
+
+
 def _print_summary(summary: dict[str, Any]) -> None:
     print("surfaces:")
     for s in summary["surfaces"]:
@@ -162,6 +200,22 @@ def build_parser() -> argparse.ArgumentParser:
             cmd.add_argument("--json", action="store_true", help="print the result as JSON")
         else:
             cmd.add_argument("--out", required=True, help="PNG file to write")
+    ts = sub.add_parser(
+        "table-setting",
+        help="set a table for N in projection (the thesis scenario) and report every placement",
+    )
+    ts.add_argument("--scene", help="scene file (default: the built-in kitchen with the PR2)")
+    ts.add_argument("--sets", type=_positive_int, default=4, help="place settings (1-8)")
+    ts.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+    ts.add_argument("--sampler", choices=("auto", "random", "priority"), default="auto")
+    ts.add_argument("--clutter", type=int, default=0, help="objects put on the table first")
+    ts.add_argument("--table", default="kitchen_island_surface", help="the surface to set")
+    ts.add_argument("--counter", default="sink_area_surface", help="where tableware starts")
+    ts.add_argument("--cup", choices=("cup", "mug"), default="cup", help="cups or mugs")
+    ts.add_argument("--stop-on-failure", action="store_true", help="stop at the first failure")
+    ts.add_argument("--out", help="folder for report.json and the pictures")
+    ts.add_argument("--json", action="store_true", help="print report.json on stdout")
+    ts.set_defaults(handler=_cmd_table_setting)
     return parser
 
 

@@ -1,0 +1,157 @@
+"""The record of a table-setting run: placements, failures, timings, JSON and a summary table.
+
+``report.json`` (a contract that outside checks read)::
+
+    {"success": bool, "seconds": float, "resolution_s": float, "sets": int,
+     "placements": [{"object": "fork-2", "type": "fork", "designator": "((left-of ...))",
+                     "position": [x, y, z], "orientation": [qx, qy, qz, qw], "yaw": float,
+                     "support": "...", "base": [x, y, yaw] | null, "arm": "right" | null,
+                     "candidates": int, "rejections": {...}, "ms": float,
+                     "resolution_ms": float, "displacement_m": float, "stable": bool}],
+     "failures": [{"object", "type", "designator", "stage", "message"}]}
+
+``success`` is true when every object of every set was placed and is stable.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from ..reasoner import Placement
+    from .table_setting import TableSettingConfig
+
+
+@dataclass(frozen=True)
+class PlacementRecord:
+    """One laid object.
+
+    Attributes:
+        object: Its name.
+        type: Its type.
+        designator: The put-down designator resolved.
+        placement: The solution (pose, support, base, arm).
+        candidates: Candidates generated (pick and put-down designators together).
+        rejections: Per validator, candidates rejected.
+        ms: Wall time of the whole placement (find, reach, pick, put down, check), ms.
+        resolution_ms: Of which designator resolution, ms.
+        displacement_m: How far it moved in the stability check, m.
+        stable: ``displacement_m`` below 1 cm.
+    """
+
+    object: str
+    type: str
+    designator: str
+    placement: Placement
+    candidates: int
+    rejections: dict[str, int]
+    ms: float
+    resolution_ms: float
+    displacement_m: float
+    stable: bool
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``placements[]`` entry of report.json."""
+        p = self.placement
+        return {
+            "object": self.object,
+            "type": self.type,
+            "designator": self.designator,
+            "position": list(p.pose_in_world.position),
+            "orientation": list(p.pose_in_world.orientation),
+            "yaw": p.yaw,
+            "support": p.support,
+            "base": None if p.base is None else list(p.base),
+            "arm": p.arm,
+            "candidates": self.candidates,
+            "rejections": dict(self.rejections),
+            "ms": self.ms,
+            "resolution_ms": self.resolution_ms,
+            "displacement_m": self.displacement_m,
+            "stable": self.stable,
+        }
+
+
+@dataclass(frozen=True)
+class Failure:
+    """An object that could not be laid (or set up), with the designator's diagnostics."""
+
+    object: str
+    type: str
+    designator: str
+    stage: str
+    message: str
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``failures[]`` entry of report.json."""
+        return {
+            "object": self.object,
+            "type": self.type,
+            "designator": self.designator,
+            "stage": self.stage,
+            "message": self.message,
+        }
+
+
+@dataclass
+class TableSettingReport:
+    """Everything a run did."""
+
+    config: TableSettingConfig
+    placements: list[PlacementRecord] = field(default_factory=list)
+    failures: list[Failure] = field(default_factory=list)
+    seconds: float = 0.0
+
+    @property
+    def success(self) -> bool:
+        """Every object of every set placed and stable, nothing failed."""
+        expected = 4 * self.config.sets
+        return (
+            not self.failures
+            and len(self.placements) == expected
+            and all(p.stable for p in self.placements)
+        )
+
+    @property
+    def resolution_s(self) -> float:
+        """Time spent resolving designators, s."""
+        return sum(p.resolution_ms for p in self.placements) / 1000.0
+
+    def to_json(self) -> dict[str, Any]:
+        """The content of report.json."""
+        return {
+            "success": self.success,
+            "seconds": self.seconds,
+            "resolution_s": self.resolution_s,
+            "sets": self.config.sets,
+            "seed": self.config.seed,
+            "placements": [p.to_json() for p in self.placements],
+            "failures": [f.to_json() for f in self.failures],
+        }
+
+    def write_json(self, path: str | Path) -> Path:
+        """Write report.json; return the path."""
+        path = Path(path)
+        path.write_text(json.dumps(self.to_json(), indent=2) + "\n")
+        return path
+
+    def summary(self) -> str:
+        """A plain-text table: object, designator, pose, candidates, milliseconds."""
+        lines = [
+            f"{'object':10} {'pose (x, y, z) m / yaw rad':36} {'cand':>5} {'ms':>7}  designator",
+        ]
+        for p in self.placements:
+            x, y, z = p.placement.pose_in_world.position
+            pose = f"({x:+.3f}, {y:+.3f}, {z:.3f}) {p.placement.yaw:+.2f}"
+            lines.append(f"{p.object:10} {pose:36} {p.candidates:5} {p.ms:7.1f}  {p.designator}")
+        for f in self.failures:
+            lines.append(f"{f.object:10} FAILED ({f.stage}): {f.message}")
+        state = "succeeded" if self.success else "FAILED"
+        lines.append(
+            f"table setting {state}: {len(self.placements)}/{4 * self.config.sets} placed in "
+            f"{self.seconds:.2f} s ({self.resolution_s:.2f} s resolving designators)"
+        )
+        return "\n".join(lines)
