@@ -116,6 +116,10 @@ class SpatialReasoner:
     Attributes:
         resolver: The underlying resolver: register more generators, validators, rules.
         context: Object and surface queries the rules use.
+        robot: The robot designators (``(to reach)``, ``(to see)``) and the
+            ``(reachable-by ROBOT)`` check
+            (:class:`~spatial_designators.robot.designators.RobotReasoning`); its PR2 model
+            loads on the first robot query.
     """
 
     def __init__(
@@ -152,6 +156,9 @@ class SpatialReasoner:
         self._notes: weakref.WeakKeyDictionary[Designator, dict[Pose, dict[str, Any]]] = (
             weakref.WeakKeyDictionary()
         )
+        from .robot.designators import install_robot_reasoning
+
+        self.robot = install_robot_reasoning(self)
 
     def annotate(self, designator: Designator, pose: Pose, **info: Any) -> None:
         """Attach facts a validator found about a candidate (e.g. ``base=..., arm=...``).
