@@ -423,6 +423,7 @@ class World(WorldCore):
         """
         robot = self._require_robot()
         saved_base, saved_joints = self._book.robot_base, dict(self._book.joints)
+        saved_held = {n: self._book.poses[n] for n in self._book.attachments}
         try:
             if base is not None:
                 self.set_robot_base(base)
@@ -465,8 +466,12 @@ class World(WorldCore):
                 self._book.joints = saved_joints
             if base is not None:
                 self.set_robot_base(saved_base)  # type: ignore[arg-type]
-            elif joint_positions:
-                self._follow_links()
+            for name, pose in saved_held.items():  # exactly as before, no round-off
+                record = self._book.objects[name]
+                set_base_pose(
+                    self.client_id, record.body, record.base_frame, pose.position, pose.orientation
+                )
+                self._book.poses[name] = pose
         return collisions.report(robot.name, out, penetration_tolerance_m, touch_distance_m)
 
     # --- snapshots and copies --------------------------------------------------------------
