@@ -1,5 +1,9 @@
 """``(on SURFACE)``: the surface's rectangle, shrunk so the placed object fits, and its height.
 
+``(side front|back|left|right)`` with ``(on SURFACE)`` (CRAM HEAD's side rule) keeps the half of
+the surface on that side of its centre line, in the surface's own frame (x towards its back, y
+towards its left).
+
 Also the support of every relation: ``(left-of plate-1)`` and friends add the footprint and the
 height of the surface ``plate-1`` stands on (the same function by name, so an explicit
 ``(on ...)`` of that surface is not counted twice). The footprint is shrunk by the placed
@@ -9,10 +13,13 @@ the object's lowest point on the surface top (its frame z from its geometry).
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
-from ..costmaps import OrientedBoxCost, constant_height_generator
-from ..errors import NoCandidatesError
+import numpy as np
+
+from ..costmaps import FunctionCost, OrientedBoxCost, constant_height_generator
+from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
 from ..logic import RuleBase, Substitution, Symbol, unify, walk
 from .context import RelationContext
 
@@ -21,8 +28,10 @@ if TYPE_CHECKING:
 
 MODULE = "relations.on"
 
-#: Scores (evaluation order) of the functions added here: CRAM 2012 "supporting-object".
+#: Scores (evaluation order) of the functions added here: CRAM 2012 "supporting-object", and
+#: HEAD's "side-generator".
 FOOTPRINT_SCORE = 3.0
+SIDE_SCORE = 5.0
 
 RULES = """
 (<- (desig-costmap ?d ?cm)
@@ -30,6 +39,10 @@ RULES = """
     (costmap ?cm)
     (costmap-add-function ?_ (surface-footprint ?surface ?d) ?cm)
     (costmap-add-height-generator (surface-height ?surface ?d) ?cm))
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (side ?side))
+    (costmap ?cm)
+    (costmap-add-function ?_ (surface-side ?side ?d) ?cm))
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (?relation ?ref))
     (relation-key ?relation)
@@ -61,6 +74,29 @@ def footprint(ctx: RelationContext, surface_name: str, designator: Designator) -
     )
 
 
+SIDES = {"back": (0, 1.0), "front": (0, -1.0), "left": (1, 1.0), "right": (1, -1.0)}
+
+
+def side(ctx: RelationContext, side_name: str, designator: Designator) -> FunctionCost:
+    """1 on the ``side_name`` half of the ``(on SURFACE)`` surface (its own frame), else 0."""
+    if side_name not in SIDES:
+        raise UnknownNameError("side", side_name, SIDES)
+    surface_name = designator.get("on")
+    if surface_name is None:
+        raise InvalidInputError(f"(side {side_name}) needs (on SURFACE)")
+    surface = ctx.surface(surface_name)
+    axis, sign = SIDES[side_name]
+    cx, cy = surface.center_xy_in_world
+    c, s = math.cos(surface.yaw_rad), math.sin(surface.yaw_rad)
+    # the surface's axis in the world: x -> (c, s), y -> (-s, c)
+    ux, uy = (c, s) if axis == 0 else (-s, c)
+
+    def values(x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        return (sign * ((x_m - cx) * ux + (y_m - cy) * uy) > 0.0).astype(np.float32)
+
+    return FunctionCost(f"side-{side_name}-{surface.name}", SIDE_SCORE, values)
+
+
 def height(ctx: RelationContext, surface_name: str, designator: Designator):
     """Constant height: the placed object's frame z when it rests on the surface, m."""
     surface = ctx.surface(surface_name)
@@ -72,6 +108,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
     rb = resolver.rule_base
     rb.register("surface-footprint", lambda s, d: footprint(ctx, s, d))
     rb.register("surface-height", lambda s, d: height(ctx, s, d))
+    rb.register("surface-side", lambda s, d: side(ctx, s, d))
 
     def reference_support(rb: RuleBase, args: tuple[Any, ...], s: Substitution):
         ref = walk(args[0], s)
@@ -83,4 +120,4 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
 
     rb.define("reference-support", reference_support, arity=2, deterministic=True)
     rb.add(RULES, module=MODULE)
-    resolver.register_keys("location", ("on", "for", "type"))
+    resolver.register_keys("location", ("on", "for", "type", "side"))

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..costmaps import FunctionCost
-from ..errors import InvalidInputError, UnknownNameError
+from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
 from .context import RelationContext
 from .slots import slot_points, support_points_to_world
 
@@ -57,14 +57,21 @@ def slots_in_world(ctx: RelationContext, designator: Designator) -> tuple[np.nda
     surface = ctx.surface(surface_name)
     placed = ctx.placed(designator)
     info = ctx.knowledge.table_setting(surface.name, placed.type or "default")
-    points = slot_points(
-        surface.size_xy_m,
-        info.paddings,
-        object_count(designator),
-        info.min_slot_size_m,
-        info.max_slot_size_m,
-        info.preferred_side,
-    )
+    count = object_count(designator)
+    try:
+        points = slot_points(
+            surface.size_xy_m,
+            info.paddings,
+            count,
+            info.min_slot_size_m,
+            info.max_slot_size_m,
+            info.preferred_side,
+        )
+    except InvalidInputError as e:
+        sx, sy = surface.size_xy_m
+        raise NoCandidatesError(
+            f"table setting for {count} on '{surface.name}' ({sx:.3f} x {sy:.3f} m): {e}"
+        ) from e
     world = support_points_to_world(points, surface.center_xy_in_world, surface.yaw_rad)
     return world, info.position_deviation_threshold_m
 

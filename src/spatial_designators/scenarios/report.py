@@ -98,9 +98,18 @@ class Failure:
 
 @dataclass
 class TableSettingReport:
-    """Everything a run did."""
+    """Everything a run did.
+
+    Attributes:
+        config: The options of the run.
+        expected: How many objects were to be laid.
+        placements: The laid objects, in order.
+        failures: What could not be set up or laid, with diagnostics.
+        seconds: Wall time of the whole run, s.
+    """
 
     config: TableSettingConfig
+    expected: int = 0
     placements: list[PlacementRecord] = field(default_factory=list)
     failures: list[Failure] = field(default_factory=list)
     seconds: float = 0.0
@@ -108,10 +117,9 @@ class TableSettingReport:
     @property
     def success(self) -> bool:
         """Every object of every set placed and stable, nothing failed."""
-        expected = 4 * self.config.sets
         return (
             not self.failures
-            and len(self.placements) == expected
+            and len(self.placements) == self.expected
             and all(p.stable for p in self.placements)
         )
 
@@ -127,6 +135,7 @@ class TableSettingReport:
             "seconds": self.seconds,
             "resolution_s": self.resolution_s,
             "sets": self.config.sets,
+            "expected": self.expected,
             "seed": self.config.seed,
             "placements": [p.to_json() for p in self.placements],
             "failures": [f.to_json() for f in self.failures],
@@ -151,7 +160,7 @@ class TableSettingReport:
             lines.append(f"{f.object:10} FAILED ({f.stage}): {f.message}")
         state = "succeeded" if self.success else "FAILED"
         lines.append(
-            f"table setting {state}: {len(self.placements)}/{4 * self.config.sets} placed in "
+            f"table setting {state}: {len(self.placements)}/{self.expected} placed in "
             f"{self.seconds:.2f} s ({self.resolution_s:.2f} s resolving designators)"
         )
         return "\n".join(lines)

@@ -106,6 +106,18 @@ def put_down_designator(item_type: str, name: str, k: int, sets: int, table: str
     raise InvalidInputError(f"no put-down designator for type '{item_type}'")
 
 
+def cutlery_items(config: TableSettingConfig, forks: int = 3, knives: int = 3) -> list[_Item]:
+    """One plate with several forks and knives around it (thesis Figure 11.1)."""
+    items = [_Item("plate-1", "plate", put_down_designator("plate", "plate-1", 1, 1, config.table))]
+    for kind, count in (("fork", forks), ("knife", knives)):
+        for i in range(1, count + 1):
+            name = f"{kind}-{i}"
+            items.append(
+                _Item(name, kind, put_down_designator(kind, name, 1, 1, config.table), "plate-1")
+            )
+    return items
+
+
 def set_items(config: TableSettingConfig) -> list[_Item]:
     """The objects of ``config.sets`` place settings, in the order they are laid."""
     items = []
@@ -125,6 +137,8 @@ class TableSetting:
             ``config.counter`` surface unless the tableware is already in the world.
         config: The options.
         progress: Called with one line per step (e.g. ``print``).
+        items: The objects to lay (default: :func:`set_items`, ``config.sets`` place settings;
+            :func:`cutlery_items` gives the forks-and-knives variant).
         pictures_dir: If given, the costmap of every stage is drawn there as it is resolved
             (``costmap_NN_<object>.png``, like thesis Figure 10.11); not counted in the timings.
     """
@@ -136,7 +150,9 @@ class TableSetting:
         *,
         progress: Progress | None = None,
         pictures_dir: str | Path | None = None,
+        items: list[_Item] | None = None,
     ) -> None:
+        self.items = items if items is not None else set_items(config or TableSettingConfig())
         self.pictures_dir = None if pictures_dir is None else Path(pictures_dir)
         self.pictures: list[Path] = []
         self.world = world
@@ -167,7 +183,11 @@ class TableSetting:
                 continue
             d = f"((on {surface}) (for {name}) (sampler random))"
             if self.world.robot is not None and surface == self.config.counter:
-                d = d[:-1] + " (reachable-by pr2))"  # the robot must be able to pick it up
+                # the robot must be able to pick it up: plates (grasped at the near rim) on the
+                # far half of the counter, the small things on the half facing the robot
+                near, far = self._sides_facing_robot(surface)
+                half = far if item_type == "plate" else near
+                d = d[:-1] + f" (side {half}) (reachable-by pr2))"
             try:
                 pose = self.reasoner.resolve(d).solutions[0].pose_in_world
             except DesignatorResolutionError as e:
@@ -175,6 +195,15 @@ class TableSetting:
                 continue
             self.world.add_object(name, item_type, pose)
         return failures
+
+    def _sides_facing_robot(self, surface_name: str) -> tuple[str, str]:
+        """The halves of a surface, across its short axis, near and far from the robot."""
+        surface = self.world.surface(surface_name)
+        x, y, _ = self.world.robot_base
+        local = surface.to_surface_xy(x, y)
+        if surface.size_xy_m[0] <= surface.size_xy_m[1]:
+            return ("back", "front") if local[0] > 0 else ("front", "back")
+        return ("left", "right") if local[1] > 0 else ("right", "left")
 
     def prepare(self) -> list[Failure]:
         """Put the clutter on the table and the tableware on the counter (when missing)."""
@@ -184,11 +213,7 @@ class TableSetting:
             for i in range(self.config.clutter)
         ]
         failures = self._lay_out(clutter, self.config.table)
-        missing = [
-            (i.name, i.type)
-            for i in set_items(self.config)
-            if i.name not in self.world.object_names
-        ]
+        missing = [(i.name, i.type) for i in self.items if i.name not in self.world.object_names]
         if missing:
             self.world.surface(self.config.counter)
             failures += self._lay_out(missing, self.config.counter)
@@ -295,11 +320,19 @@ class TableSetting:
     def run(self) -> TableSettingReport:
         """Prepare, lay every set, and return the report."""
         start = time.perf_counter()
-        report = TableSettingReport(config=self.config)
+        report = TableSettingReport(config=self.config, expected=len(self.items))
         report.failures.extend(self.prepare())
-        items = set_items(self.config)
+        items = self.items
         with StabilityChecker(self.world) as checker:
+            placed: set[str] = set()
             for index, item in enumerate(items, 1):
+                if item.plate is not None and item.plate not in placed:
+                    message = f"skipped: its plate {item.plate} was not placed"
+                    report.failures.append(
+                        Failure(item.name, item.type, item.designator, "placement", message)
+                    )
+                    self._progress(f"[{index:2}/{len(items)}] {item.name:8} {message}")
+                    continue
                 try:
                     record = self.place(item, checker)
                 except SpatialDesignatorError as e:
@@ -311,6 +344,7 @@ class TableSetting:
                         break
                     continue
                 report.placements.append(record)
+                placed.add(item.name)
                 x, y, z = record.placement.pose_in_world.position
                 self._progress(
                     f"[{index:2}/{len(items)}] {item.name:8} at ({x:+.3f}, {y:+.3f}, {z:.3f}) "

@@ -1,0 +1,62 @@
+"""Benchmark: the whole 4-set table setting in projection (thesis sections 10.3 and 11).
+
+Runs the scenario several times in one process (after start-up: imports and the first world
+are warmed up) on the built-in kitchen with the PR2, each run on a freshly loaded scene, and
+prints one JSON object: the median wall time of the whole scenario (setup of the tableware on
+the counter, 16 placements with find / reach / pick / put-down / stability check) and of its
+designator resolution alone, beside the thesis's figures (16 min 46 s whole run, 3 min 41 s
+for costmaps and sampling; 2012 laptop). Run: ``python bench/table_setting.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import sys
+import time
+
+from spatial_designators.scenarios.table_setting import (
+    TableSetting,
+    TableSettingConfig,
+    kitchen_scene,
+)
+from spatial_designators.world import load_scene
+
+THESIS_SCENARIO_S = 16 * 60 + 46
+THESIS_RESOLUTION_S = 3 * 60 + 41
+
+
+def run_once(seed: int) -> tuple[float, float, int, bool]:
+    world = load_scene(kitchen_scene())
+    try:
+        start = time.perf_counter()
+        report = TableSetting(world, TableSettingConfig(sets=4, seed=seed)).run()
+        seconds = time.perf_counter() - start
+    finally:
+        world.close()
+    return seconds, report.resolution_s, len(report.placements), report.success
+
+
+def main(runs: int = 7) -> None:
+    run_once(100)  # warm-up: model loading, first-use caches
+    results = [run_once(seed) for seed in range(runs)]
+    scenario = statistics.median(r[0] for r in results)
+    resolution = statistics.median(r[1] for r in results)
+    out = {
+        "scenario_s": round(scenario, 3),
+        "resolution_s": round(resolution, 3),
+        "placements": statistics.median(r[2] for r in results),
+        "successes": sum(r[3] for r in results),
+        "runs": runs,
+        "scenario_s_all": [round(r[0], 3) for r in results],
+        "thesis_scenario_s": THESIS_SCENARIO_S,
+        "thesis_resolution_s": THESIS_RESOLUTION_S,
+        "speedup_scenario": round(THESIS_SCENARIO_S / scenario, 1),
+        "speedup_resolution": round(THESIS_RESOLUTION_S / resolution, 1),
+        "target_scenario_s": 1.0,
+    }
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 7)
