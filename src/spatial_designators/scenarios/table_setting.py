@@ -15,6 +15,7 @@ A failure of one placement is recorded with the designator's diagnostics; the sc
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -170,7 +171,9 @@ class TableSetting:
     def _lay_out(self, names_types: list[tuple[str, str]], surface: str) -> list[Failure]:
         """Put objects on a surface at random collision-free spots (setup, not the scenario).
 
-        The biggest footprints go first, so the small ones fill the gaps.
+        Plates go side by side first; then the biggest footprints first, so the small ones
+        fill the gaps (with a robot: the reverse order of picking, each spot checked
+        reachable).
         """
         failures = []
 
@@ -178,11 +181,17 @@ class TableSetting:
             sx, sy, _ = self.world.object_types.size_m(item[1])
             return -sx * sy
 
-        for name, item_type in sorted(names_types, key=area):
+        plates = [n for n, t in names_types if t == "plate" and n not in self.world.object_names]
+        self._row_of_plates(plates, surface)
+        robot_picks = self.world.robot is not None and surface == self.config.counter
+        # With a robot, lay in the reverse order of picking: when an object is checked for
+        # reachability here, the objects around it are exactly those still there at its pick.
+        order = names_types[::-1] if robot_picks else sorted(names_types, key=area)
+        for name, item_type in order:
             if name in self.world.object_names:
                 continue
             d = f"((on {surface}) (for {name}) (sampler random))"
-            if self.world.robot is not None and surface == self.config.counter:
+            if robot_picks:
                 # the robot must be able to pick it up: plates (grasped at the near rim) on the
                 # far half of the counter, the small things on the half facing the robot
                 near, far = self._sides_facing_robot(surface)
@@ -195,6 +204,37 @@ class TableSetting:
                 continue
             self.world.add_object(name, item_type, pose)
         return failures
+
+    def _row_of_plates(self, names: list[str], surface_name: str) -> None:
+        """Plates side by side along the long axis of the counter.
+
+        With a robot they go on the far half (grasped at the near rim). A spot that collides
+        (a sink basin, an object) is left to random placement.
+        """
+        if not names:
+            return
+        surface = self.world.surface(surface_name)
+        sx, sy = surface.size_xy_m
+        long_is_x = sx >= sy
+        length, depth = (sx, sy) if long_is_x else (sy, sx)
+        diameter = max(self.world.object_types.size_m("plate")[:2])
+        spacing = length / len(names)
+        if spacing < diameter + 0.02 or depth < diameter:
+            return
+        offset = 0.0
+        if self.world.robot is not None and depth >= 2 * diameter:
+            _, far = self._sides_facing_robot(surface_name)
+            offset = (0.25 if far in ("back", "left") else -0.25) * depth
+        c, s = math.cos(surface.yaw_rad), math.sin(surface.yaw_rad)
+        for k, name in enumerate(names):
+            along = -0.5 * length + (k + 0.5) * spacing
+            lx, ly = (along, offset) if long_is_x else (offset, along)
+            x = surface.center_xy_in_world[0] + c * lx - s * ly
+            y = surface.center_xy_in_world[1] + s * lx + c * ly
+            pose = self.world.resting_pose("plate", x, y, 0.0, surface)
+            if self.world.probe_contacts("plate", pose).collides():
+                continue
+            self.world.add_object(name, "plate", pose)
 
     def _sides_facing_robot(self, surface_name: str) -> tuple[str, str]:
         """The halves of a surface, across its short axis, near and far from the robot."""

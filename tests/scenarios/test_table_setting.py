@@ -1,0 +1,168 @@
+"""The main job: setting a table in projection (thesis sections 10.3 and 11)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from spatial_designators import describe
+from spatial_designators.cli import main
+from spatial_designators.scenarios.table_setting import (
+    TableSetting,
+    TableSettingConfig,
+    cutlery_items,
+    kitchen_scene,
+)
+from spatial_designators.world import load_scene
+
+EXPECTED_RELATIONS = {
+    "plate": set(),
+    "cup": {"right-of", "behind", "near", "on"},
+    "mug": {"right-of", "behind", "near", "on"},
+    "fork": {"left-of", "near", "on"},
+    "knife": {"right-of", "near", "on"},
+}
+
+SMALL_TABLE_URDF = """<?xml version="1.0"?>
+<robot name="small">
+  <link name="world"/>
+  <link name="counter_surface">
+    <collision><origin xyz="0 0 0.78"/><geometry><box size="0.6 1.6 0.04"/></geometry></collision>
+  </link>
+  <link name="small_table_surface">
+    <collision><origin xyz="0 0 0.72"/><geometry><box size="0.3 0.3 0.04"/></geometry></collision>
+  </link>
+  <joint name="counter" type="fixed"><parent link="world"/><child link="counter_surface"/>
+    <origin xyz="1.0 0 0"/></joint>
+  <joint name="table" type="fixed"><parent link="world"/><child link="small_table_surface"/>
+    <origin xyz="-1.0 0 0"/></joint>
+</robot>
+"""
+
+
+def check_report(world, report, table="kitchen_island_surface"):
+    """Every placement: relations by describe, on the table, collision-free, stable."""
+    surface = world.surface(table)
+    for record in report.placements:
+        name, kind = record.object, record.type
+        obj = world.object(name)
+        assert record.stable and record.displacement_m < 0.01
+        assert obj.pose_in_world.is_close(record.placement.pose_in_world, 1e-6, 1e-6)
+        assert obj.aabb_in_world.min_m[2] == pytest.approx(surface.top_z_m, abs=2e-3)
+        for x, y, _ in obj.box_in_world.corners():
+            assert surface.contains_xy(x, y), name
+        assert not world.contacts(name).collides("object"), name
+        if kind != "plate":
+            plate = re.search(r"\((?:left-of|right-of) (plate-\d+)\)", record.designator)[1]
+            assert EXPECTED_RELATIONS[kind] <= describe(world, name, plate), name
+        if world.robot is not None:
+            assert record.placement.base is not None and record.placement.arm in ("left", "right")
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_four_sets_succeed_for_many_seeds(seed):
+    with load_scene(kitchen_scene()) as world:
+        report = TableSetting(world, TableSettingConfig(sets=4, seed=seed)).run()
+        assert report.success, report.summary()
+        assert len(report.placements) == 16
+        check_report(world, report)
+        assert not world.attachments  # nothing left in the gripper
+
+
+def test_cluttered_table():
+    with load_scene(kitchen_scene()) as world:
+        report = TableSetting(world, TableSettingConfig(sets=4, clutter=3, seed=1)).run()
+        assert report.success, report.summary()
+        assert {"cereal-1", "bottle-2", "cereal-3"} <= set(world.object_names)
+        check_report(world, report)
+
+
+def test_forks_and_knives_around_one_plate():
+    """Thesis Figure 11.1: 3 forks and 3 knives around one plate with priority sampling."""
+    with load_scene(kitchen_scene()) as world:
+        config = TableSettingConfig(sets=1, sampler="priority")
+        report = TableSetting(world, config, items=cutlery_items(config)).run()
+        assert report.success, report.summary()
+        assert [r.object for r in report.placements] == [
+            "plate-1",
+            "fork-1",
+            "fork-2",
+            "fork-3",
+            "knife-1",
+            "knife-2",
+            "knife-3",
+        ]
+        check_report(world, report)
+
+
+def test_a_too_small_table_fails_with_a_clear_report(tmp_path):
+    (tmp_path / "small.urdf").write_text(SMALL_TABLE_URDF)
+    scene = {"environment": str(tmp_path / "small.urdf")}
+    with load_scene(scene) as world:
+        config = TableSettingConfig(sets=2, table="small_table_surface", counter="counter_surface")
+        report = TableSetting(world, config).run()
+    assert not report.success and not report.placements
+    messages = {f.object: f.message for f in report.failures}
+    assert "small_table_surface" in messages["plate-1"]
+    assert "0.300 x 0.300 m" in messages["plate-1"]
+    assert "its plate plate-1 was not placed" in messages["fork-1"]
+    assert "FAILED" in report.summary()
+
+
+def test_without_a_robot_objects_are_moved_directly():
+    with load_scene(kitchen_scene(None)) as world:
+        report = TableSetting(world, TableSettingConfig(sets=2, seed=3)).run()
+        assert report.success, report.summary()
+        assert all(r.placement.base is None for r in report.placements)
+        check_report(world, report)
+
+
+def test_mugs_instead_of_cups():
+    with load_scene(kitchen_scene()) as world:
+        report = TableSetting(world, TableSettingConfig(sets=2, cup_type="mug")).run()
+        assert report.success, report.summary()
+        check_report(world, report)
+
+
+def test_cli_writes_report_and_pictures(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["table-setting", "--sets", "2", "--out", str(out), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["success"] is True and len(data["placements"]) == 8
+    assert data == json.loads((out / "report.json").read_text())
+    for p in data["placements"]:
+        assert set(p) >= {
+            "object", "type", "designator", "position", "orientation", "yaw", "support",
+            "base", "arm", "candidates", "rejections", "ms",
+        }  # fmt: skip
+        assert p["support"] == "kitchen_island_surface" and p["arm"] in ("left", "right")
+    names = {p.name for p in out.iterdir()}
+    assert {"report.json", "table_top_view.png", "table_3d.png"} <= names
+    assert len([n for n in names if n.startswith("costmap_")]) == 8
+
+
+def test_cli_summary_and_failure_exit_code(tmp_path, capsys):
+    (tmp_path / "small.urdf").write_text(SMALL_TABLE_URDF)
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps({"environment": "small.urdf"}))
+    args = ["table-setting", "--scene", str(scene), "--sets", "1"]
+    code = main([*args, "--table", "small_table_surface", "--counter", "counter_surface"])
+    assert code == 3
+    captured = capsys.readouterr()
+    assert "table setting FAILED" in captured.out and "plate-1" in captured.err
+
+
+def test_bad_options_are_typed_errors():
+    from spatial_designators.errors import InvalidInputError, UnknownNameError
+
+    with pytest.raises(InvalidInputError):
+        TableSettingConfig(sets=0)
+    with pytest.raises(InvalidInputError):
+        TableSettingConfig(cup_type="glass")
+    with (
+        load_scene(kitchen_scene(None)) as world,
+        pytest.raises(UnknownNameError, match="kitchen_island_surface"),
+    ):
+        TableSetting(world, TableSettingConfig(table="dining")).run()
