@@ -26,3 +26,16 @@ def test_example_runs(script, tmp_path):
 
 def test_there_are_examples():
     assert len(EXAMPLES) >= 2
+
+
+def test_notebook_runs():
+    """The notebook executes top to bottom in a fresh kernel (nbclient + ipykernel)."""
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    path = Path(__file__).resolve().parents[1] / "examples" / "table_setting.ipynb"
+    notebook = nbformat.read(path, as_version=4)
+    client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3")
+    client.execute(cwd=str(path.parent))
+    outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    assert any("image/png" in o.get("data", {}) for o in outputs)

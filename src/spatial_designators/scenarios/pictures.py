@@ -58,8 +58,18 @@ def _caption(image: np.ndarray, text: str) -> np.ndarray:
 
     if not text:
         return image
-    band = np.full((22, image.shape[1], 3), 255, dtype=np.uint8)
-    cv2.putText(band, text[:140], (4, 15), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1)
+    per_line = max(10, (image.shape[1] - 8) // 7)
+    lines, line = [], ""
+    for word in text.split(" "):
+        if line and len(line) + 1 + len(word) > per_line:
+            lines.append(line)
+            line = word
+        else:
+            line = f"{line} {word}" if line else word
+    lines.append(line)
+    band = np.full((8 + 16 * len(lines), image.shape[1], 3), 255, dtype=np.uint8)
+    for i, row in enumerate(lines):
+        cv2.putText(band, row, (4, 16 + 16 * i), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1)
     return np.vstack([band, image])
 
 

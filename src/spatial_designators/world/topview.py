@@ -1,7 +1,7 @@
 """A schematic top view of a world, drawn with opencv over a costmap grid's extent.
 
 Furniture (environment collision boxes above the floor) is grey, support surfaces are light
-wood with an outline, household objects dark blue (their oriented footprints), the robot's
+wood with an outline, household objects dark blue (their oriented footprints; discs for round ones), the robot's
 base a green square with a line for its heading. +x points right and +y up, matching
 :func:`spatial_designators.costmaps.render_png`'s backgrounds.
 """
@@ -63,7 +63,15 @@ def top_view(world: World, grid: Grid, pixels_per_cell: float = 1.0) -> np.ndarr
         cv2.fillConvexPoly(image, pts, _SURFACE)
         cv2.polylines(image, [pts], True, _SURFACE_EDGE, 1)
     for name in world.object_names:
-        corners = world.object(name).box_in_world.corners()
+        box = world.object(name).box_in_world
+        hx, hy, _ = box.half_extents_m
+        if abs(hx - hy) <= 0.05 * max(hx, hy):  # round footprint (plate, cup, bowl): a disc
+            centre = to_pixels(np.array([box.center.position[:2]]))[0]
+            cv2.circle(
+                image, tuple(int(v) for v in centre), max(1, round(hx * px_per_m)), _OBJECT, -1
+            )
+            continue
+        corners = box.corners()
         cv2.fillConvexPoly(image, cv2.convexHull(to_pixels(corners[:, :2])), _OBJECT)
     if world.robot is not None:
         x, y, yaw = world.robot_base
