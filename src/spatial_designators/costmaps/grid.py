@@ -25,6 +25,10 @@ from ..errors import InvalidInputError
 # window's border is included, so that float round-off never drops a cell a function touches.
 _CELL_TOLERANCE = 1e-6
 
+MAX_CELLS = 100_000_000
+"""The most cells a grid may have (100 x 100 m at 1 cm): a float32 matrix of 400 MB. More is
+an absurd extent or resolution (a 1 km surface, 1e-9 m cells) that would exhaust memory."""
+
 
 def _finite(value: float, what: str) -> float:
     try:
@@ -48,7 +52,8 @@ class Grid:
     Attributes:
         origin_xy_m: The minimum-x, minimum-y corner of cell (0, 0), metres.
         resolution_m: The side of one cell, metres (positive, finite).
-        shape: ``(rows, cols)``: the number of cells along y and along x (each >= 0).
+        shape: ``(rows, cols)``: the number of cells along y and along x (each >= 0; at
+            most :data:`MAX_CELLS` cells in all).
     """
 
     origin_xy_m: tuple[float, float]
@@ -69,6 +74,11 @@ class Grid:
             raise InvalidInputError(f"resolution_m must be positive, got {self.resolution_m!r}")
         if int(rows) != rows or int(cols) != cols or rows < 0 or cols < 0:
             raise InvalidInputError(f"shape must be two integers >= 0, got {self.shape!r}")
+        if int(rows) * int(cols) > MAX_CELLS:
+            raise InvalidInputError(
+                f"a grid of {int(rows)} x {int(cols)} cells at {res!r} m exceeds the limit of "
+                f"{MAX_CELLS:,} cells: the extent or the resolution is out of range"
+            )
         object.__setattr__(self, "origin_xy_m", origin)
         object.__setattr__(self, "resolution_m", res)
         object.__setattr__(self, "shape", (int(rows), int(cols)))

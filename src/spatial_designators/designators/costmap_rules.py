@@ -114,7 +114,11 @@ class CostmapSupport:
         return LocationCostmap(grid, workspace=self._workspace)
 
     def costmap(self, designator: Designator) -> LocationCostmap | None:
-        """The merged costmap of ``designator``'s chain (cached), or None if no rule applies."""
+        """The merged costmap of ``designator``'s chain (cached), or None if no rule applies.
+
+        Raises:
+            NoCandidatesError: a rule found the designator impossible (a surface too small).
+        """
         first = designator.first()
         if first in self._cache:
             return self._cache[first]
@@ -150,7 +154,10 @@ class CostmapSupport:
         """The costmap validator (cram-reference 9.1)."""
         if not isinstance(candidate, Pose):
             return Verdict.UNKNOWN
-        cm = self.costmap(designator)
+        try:
+            cm = self.costmap(designator)
+        except NoCandidatesError:  # a candidate of another generator, in an impossible region
+            return Verdict.REJECT
         if cm is None:
             return Verdict.UNKNOWN
         try:
@@ -178,7 +185,7 @@ def _call_factory(rb: RuleBase, spec: Any, what: str) -> Any:
         args = [to_python(a) for a in spec[1:]]
         try:
             return factory(*args)
-        except (CostmapError, InvalidInputError):
+        except (CostmapError, InvalidInputError, NoCandidatesError):
             raise
         except Exception as e:
             raise InvalidInputError(

@@ -197,6 +197,17 @@ class SolutionStream:
         )
 
 
+def _seeded(seed: Any) -> np.random.Generator:
+    """A generator from a seed numpy accepts (None, an integer >= 0, ...); never a bool."""
+    message = f"the seed must be None, an integer >= 0 or a numpy Generator, got {seed!r}"
+    if isinstance(seed, bool):
+        raise InvalidInputError(message)
+    try:
+        return np.random.default_rng(seed)
+    except (TypeError, ValueError) as e:
+        raise InvalidInputError(message) from e
+
+
 class Resolver:
     """Generators and validators per designator kind, the rule base, and the known keys.
 
@@ -231,7 +242,7 @@ class Resolver:
         self._generators: dict[str, _Entry] = {}
         self._validators: dict[str, _Entry] = {}
         self._known_keys: dict[str, set[str]] = {kind: set() for kind in DESIGNATOR_CLASSES}
-        self.rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        self.rng = rng if isinstance(rng, np.random.Generator) else _seeded(rng)
         install_designator_rules(self)
         self.costmaps = install_costmap_rules(self)
 

@@ -42,6 +42,10 @@ TOP_LEVEL_KEYS = ("schema_version", "settings", "types", "table_setting")
 TABLE_SETTING_KEYS = ("supports", "placed")
 PADDING_KEYS = ("x_plus", "x_minus", "y_plus", "y_minus")
 
+MAX_ORIENTATION_SAMPLES = 360
+"""The most orientation samples per cell (one a degree at a step of 1 degree): every sample is a
+candidate pose, so a huge count would make one cell's candidates exhaust memory."""
+
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
 
 
@@ -109,10 +113,16 @@ FINITE = _Number()
 FRACTION = _Number(minimum=0.0, maximum=1.0)
 
 
-def _integer(path: str, value: object, minimum: int) -> int:
-    if isinstance(value, int) and not isinstance(value, bool) and value >= minimum:
+def _integer(path: str, value: object, minimum: int, maximum: int | None = None) -> int:
+    if (
+        isinstance(value, int)
+        and not isinstance(value, bool)
+        and value >= minimum
+        and (maximum is None or value <= maximum)
+    ):
         return value
-    raise KnowledgeValueError(path, f"must be an integer >= {minimum}, got {value!r}")
+    bounds = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+    raise KnowledgeValueError(path, f"must be an integer {bounds}, got {value!r}")
 
 
 def _boolean(path: str, value: object) -> bool:
@@ -177,9 +187,9 @@ _SETTING_CHECKS: dict[str, Any] = {
     "costmap_validator_threshold": FRACTION,
     "directional_field_threshold": FRACTION,
     "max_consecutive_rejections": 0,
-    "relation_orientation_samples": 1,
+    "relation_orientation_samples": range(1, MAX_ORIENTATION_SAMPLES + 1),
     "relation_orientation_step_rad": NON_NEGATIVE,
-    "robot_orientation_samples": 1,
+    "robot_orientation_samples": range(1, MAX_ORIENTATION_SAMPLES + 1),
     "robot_orientation_step_rad": NON_NEGATIVE,
     "near_width_factor": NON_NEGATIVE,
     "far_width_factor": NON_NEGATIVE,
@@ -190,7 +200,8 @@ _SETTING_CHECKS: dict[str, Any] = {
     "default_reference_size_m": NON_NEGATIVE,
     "default_reference_padding_m": NON_NEGATIVE,
 }
-"""Per settings key: a _Number, (count, _Number) for a list, or an int minimum for integers."""
+"""Per settings key: a _Number, (count, _Number) for a list, an int minimum for integers, or
+a range of integers."""
 
 TYPE_KEYS = (
     "shape",
@@ -216,6 +227,8 @@ def parse_settings(raw: object, path: str = "settings") -> GlobalSettings:
             values[key] = check.check(field, value)
         elif isinstance(check, tuple):
             values[key] = _numbers(field, value, *check)
+        elif isinstance(check, range):
+            values[key] = _integer(field, value, check.start, check.stop - 1)
         else:
             values[key] = _integer(field, value, check)
     return GlobalSettings(**values)

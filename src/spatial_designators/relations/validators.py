@@ -3,7 +3,10 @@
 * ``relation-threshold`` (priority 5): with ``(for OBJ)`` whose type has a relation threshold
   in the knowledge base (plate, fork, knife, mug 0.8; bowl 0.9), the merged costmap's value at
   the pose divided by its maximum must exceed it (the thesis rule: the merged map, not the
-  directional field alone). Without ``for``, a threshold or a costmap: unknown.
+  directional field alone). The value is read where the placed object's bounding-box centre
+  goes, since relations measure objects from there: for an object whose frame is off its
+  centre (a mug, a scanned mesh) the functions are evaluated exactly at that point, as no cell
+  centre lies there. Without ``for``, a threshold or a costmap: unknown.
 * ``collision`` (priority 6): with ``(for OBJ)`` of a known type, the object placed at the pose
   must not penetrate any other household object (contacts with the environment and the robot
   are ignored: the support is the environment). The world is left exactly as it was.
@@ -15,16 +18,50 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
+from ..costmaps.product import evaluation_order
 from ..designators import Verdict
-from ..errors import InvalidDistributionError
+from ..errors import InvalidDistributionError, NoCandidatesError
 from ..pose import Pose
-from .context import RelationContext
+from .context import PlacedInfo, RelationContext
 
 if TYPE_CHECKING:
+    from ..costmaps import LocationCostmap
     from ..designators import Designator, Resolver
 
 RELATION_THRESHOLD_PRIORITY = 5
 COLLISION_PRIORITY = 6
+
+
+def centre_xy(ctx: RelationContext, placed: PlacedInfo, pose: Pose) -> tuple[float, float]:
+    """Where the placed object's bounding-box centre goes when its frame is at ``pose``, m."""
+    if placed.type is None or placed.type not in ctx.world.object_types.names:
+        return (pose.x, pose.y)
+    centre = pose @ ctx.world.object_types.shape(placed.type).box_in_object.center
+    return (centre.x, centre.y)
+
+
+def _product_at(cm: LocationCostmap, x_m: float, y_m: float) -> float:
+    """The (unnormalised) product of the costmap's functions at one point."""
+    value = 1.0
+    for fn in evaluation_order(cm.functions):
+        v = fn.values(np.array([x_m]), np.array([y_m]))
+        value *= float(np.broadcast_to(v, (1,))[0])
+        if value == 0.0:
+            break
+    return value
+
+
+def exact_ratio(cm: LocationCostmap, x_m: float, y_m: float) -> float:
+    """Value / max of the merged costmap at a point off the cell centres (0 when it vanishes)."""
+
+    def peak(c: LocationCostmap) -> float:
+        row, col = np.unravel_index(int(np.argmax(c.window_matrix)), c.window.shape)
+        return _product_at(c, float(c.window.xs[col]), float(c.window.ys[row]))
+
+    top = cm.derived("relations/peak-product", peak)
+    return _product_at(cm, x_m, y_m) / top if top > 0.0 else 0.0
 
 
 def install(resolver: Resolver, ctx: RelationContext) -> None:
@@ -35,11 +72,18 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
             return Verdict.UNKNOWN
         placed = ctx.placed(designator)
         threshold = placed.type_info.relation_threshold if placed.type_info else None
-        cm = resolver.costmaps.costmap(designator)
+        try:
+            cm = resolver.costmaps.costmap(designator)
+        except NoCandidatesError:  # no pose satisfies the relations (a surface too small)
+            return Verdict.REJECT
         if threshold is None or cm is None:
             return Verdict.UNKNOWN
         try:
-            ratio = cm.value(candidate.x, candidate.y) / cm.max_value
+            x, y = centre_xy(ctx, placed, candidate)
+            if (x, y) == (candidate.x, candidate.y):
+                ratio = cm.value(x, y) / cm.max_value
+            else:
+                ratio = exact_ratio(cm, x, y)
         except InvalidDistributionError:
             return Verdict.UNKNOWN
         return Verdict.ACCEPT if ratio > threshold else Verdict.REJECT

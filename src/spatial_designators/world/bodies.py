@@ -13,6 +13,7 @@ import logging
 import os
 import sys
 import tempfile
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,10 @@ logger = logging.getLogger(__name__)
 
 Position = tuple[float, float, float]
 Orientation = tuple[float, float, float, float]
+
+# File descriptor 1 is one per process: worlds loading in several threads take turns, or a
+# thread would save another's redirection as "the" stdout and never restore the real one.
+_NATIVE_OUTPUT_LOCK = threading.Lock()
 
 
 class Client:
@@ -47,27 +52,31 @@ class Client:
 
 @contextlib.contextmanager
 def captured_native_output(what: str) -> Iterator[None]:
-    """Redirect file descriptor 1 while pybullet loads ``what``; log what it printed."""
-    try:
-        sys.stdout.flush()
-        saved = os.dup(1)
-    except (OSError, ValueError, AttributeError):
-        yield
-        return
-    libc = ctypes.CDLL(None)
-    with tempfile.TemporaryFile() as sink:
-        libc.fflush(None)
-        os.dup2(sink.fileno(), 1)
+    """Redirect file descriptor 1 while pybullet loads ``what``; log what it printed.
+
+    Thread-safe: concurrent loads take turns (they share the process's descriptor 1).
+    """
+    with _NATIVE_OUTPUT_LOCK:
         try:
+            sys.stdout.flush()
+            saved = os.dup(1)
+        except (OSError, ValueError, AttributeError):
             yield
-        finally:
+            return
+        libc = ctypes.CDLL(None)
+        with tempfile.TemporaryFile() as sink:
             libc.fflush(None)
-            os.dup2(saved, 1)
-            os.close(saved)
-            sink.seek(0)
-            text = sink.read().decode("utf-8", errors="replace").strip()
-            if text:
-                logger.debug("pybullet while loading %s: %s", what, text)
+            os.dup2(sink.fileno(), 1)
+            try:
+                yield
+            finally:
+                libc.fflush(None)
+                os.dup2(saved, 1)
+                os.close(saved)
+                sink.seek(0)
+                text = sink.read().decode("utf-8", errors="replace").strip()
+                if text:
+                    logger.debug("pybullet while loading %s: %s", what, text)
 
 
 def load_urdf_file(

@@ -1,9 +1,9 @@
 """A schematic top view of a world, drawn with opencv over a costmap grid's extent.
 
 Furniture (environment collision boxes above the floor) is grey, support surfaces are light
-wood with an outline, household objects dark blue (their oriented footprints; discs for round ones), the robot's
-base a green square with a line for its heading. +x points right and +y up, matching
-:func:`spatial_designators.costmaps.render_png`'s backgrounds.
+wood with an outline, household objects dark blue (their oriented footprints; discs for round
+ones), the robot's base a green square with a line for its heading. +x points right and +y
+up, matching :func:`spatial_designators.costmaps.render_png`'s backgrounds.
 """
 
 from __future__ import annotations

@@ -112,6 +112,13 @@ def _floats(text: str | None, n: int, default: float, where: str) -> tuple[float
     return values
 
 
+def _extents(text: str | None, n: int, where: str) -> tuple[float, ...]:
+    values = _floats(text, n, 0.0, where)
+    if any(v < 0.0 for v in values):
+        raise ModelLoadError(f"{where}: expected {n} numbers >= 0, got {text!r}")
+    return values
+
+
 def _origin(element: ET.Element | None, where: str) -> Pose:
     if element is None:
         return Pose()
@@ -154,13 +161,13 @@ def _geometry(collision: ET.Element, where: str, resolved: dict[str, Path]) -> G
         return None
     origin = _origin(collision.find("origin"), where)
     if shape.tag == "box":
-        size = _floats(shape.get("size"), 3, 0.0, f"{where} box size")
+        size = _extents(shape.get("size"), 3, f"{where} box size")
         return Geometry("box", origin, size)  # type: ignore[arg-type]
     if shape.tag in ("cylinder", "sphere"):
-        r = _floats(shape.get("radius"), 1, 0.0, f"{where} radius")[0]
+        r = _extents(shape.get("radius"), 1, f"{where} radius")[0]
         if shape.tag == "sphere":
             return Geometry("sphere", origin, (2 * r, 2 * r, 2 * r))
-        length = _floats(shape.get("length"), 1, 0.0, f"{where} length")[0]
+        length = _extents(shape.get("length"), 1, f"{where} length")[0]
         return Geometry("cylinder", origin, (2 * r, 2 * r, length))
     if shape.tag == "mesh":
         scale = _floats(shape.get("scale"), 3, 1.0, f"{where} mesh scale")
