@@ -22,7 +22,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
+from ..designators import LocationDesignator
 from ..errors import DesignatorResolutionError, InvalidInputError, SpatialDesignatorError
+from ..pose import Pose
 from ..reasoner import Placement, SpatialReasoner
 from ..world.stability import STABLE_DISPLACEMENT_M, StabilityChecker
 from .report import Failure, PlacementRecord, TableSettingReport
@@ -206,10 +208,12 @@ class TableSetting:
         return failures
 
     def _row_of_plates(self, names: list[str], surface_name: str) -> None:
-        """Plates side by side along the long axis of the counter.
+        """Plates side by side in rows along the long axis of the counter.
 
-        With a robot they go on the far half (grasped at the near rim). A spot that collides
-        (a sink basin, an object) is left to random placement.
+        Candidate spots are 2 cm apart along two rows (with a robot, the row on the far half
+        first: plates are grasped at the near rim); each plate takes the first spot that
+        collides with nothing (a sink basin, another object) and that the robot can reach.
+        Plates without a spot are left to random placement.
         """
         if not names:
             return
@@ -218,23 +222,43 @@ class TableSetting:
         long_is_x = sx >= sy
         length, depth = (sx, sy) if long_is_x else (sy, sx)
         diameter = max(self.world.object_types.size_m("plate")[:2])
-        spacing = length / len(names)
-        if spacing < diameter + 0.02 or depth < diameter:
+        if length < diameter or depth < diameter:
             return
-        offset = 0.0
-        if self.world.robot is not None and depth >= 2 * diameter:
-            _, far = self._sides_facing_robot(surface_name)
-            offset = (0.25 if far in ("back", "left") else -0.25) * depth
+        rows = [0.0]
+        if depth >= 2 * diameter:
+            rows = [0.25 * depth, -0.25 * depth]
+            if self.world.robot is not None:
+                _, far = self._sides_facing_robot(surface_name)
+                if far in ("front", "right"):
+                    rows.reverse()
+        step = diameter + 0.02
+        count = int((length - diameter) // step) + 1
         c, s = math.cos(surface.yaw_rad), math.sin(surface.yaw_rad)
-        for k, name in enumerate(names):
-            along = -0.5 * length + (k + 0.5) * spacing
-            lx, ly = (along, offset) if long_is_x else (offset, along)
-            x = surface.center_xy_in_world[0] + c * lx - s * ly
-            y = surface.center_xy_in_world[1] + s * lx + c * ly
-            pose = self.world.resting_pose("plate", x, y, 0.0, surface)
-            if self.world.probe_contacts("plate", pose).collides():
-                continue
-            self.world.add_object(name, "plate", pose)
+        cx, cy = surface.center_xy_in_world
+        spots = []
+        for offset in rows:
+            for k in range(count):
+                along = -0.5 * (count - 1) * step + k * step
+                lx, ly = (along, offset) if long_is_x else (offset, along)
+                spots.append((cx + c * lx - s * ly, cy + s * lx + c * ly))
+        for name in names:
+            while spots:
+                x, y = spots.pop(0)
+                pose = self.world.resting_pose("plate", x, y, 0.0, surface)
+                report = self.world.probe_contacts("plate", pose)
+                # real semantic maps have hulls a few mm above their surface boxes: only a
+                # deep overlap with the environment (a sink basin) rules a spot out
+                deep = any(c.distance_m < -0.01 for c in report.environment)
+                if not report.collides("object") and not deep and self._reachable(name, pose):
+                    self.world.add_object(name, "plate", pose)
+                    break
+
+    def _reachable(self, name: str, pose: Pose) -> bool:
+        """Whether the robot (if any) could put object ``name`` at ``pose`` (so pick it)."""
+        if self.world.robot is None:
+            return True
+        designator = LocationDesignator([("for", name)], resolver=self.reasoner.resolver)
+        return self.reasoner.robot.put_down_solution(designator, pose) is not None
 
     def _sides_facing_robot(self, surface_name: str) -> tuple[str, str]:
         """The halves of a surface, across its short axis, near and far from the robot."""
@@ -281,7 +305,14 @@ class TableSetting:
         found = self.reasoner.resolver.object(
             f"((name {item.name}) (type {item.type}))"
         ).reference()
-        reach, candidates, rejections = self._resolve(f"((to reach) (obj {found}))")
+        # the closest free floor first (priority), then, if that corner fails, random draws
+        # over the whole reach ring
+        try:
+            reach, candidates, rejections = self._resolve(
+                f"((to reach) (obj {found}) (sampler priority))"
+            )
+        except DesignatorResolutionError:
+            reach, candidates, rejections = self._resolve(f"((to reach) (obj {found}))")
         seconds = time.perf_counter() - start
         if reach.base is None or reach.arm is None or reach.joint_positions is None:
             raise DesignatorResolutionError(
