@@ -22,7 +22,7 @@ import numpy as np
 
 from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
-from .errors import DesignatorResolutionError, InvalidInputError
+from .errors import DesignatorResolutionError, InvalidInputError, NoCandidatesError
 from .knowledge import Knowledge, knowledge_facts
 from .pose import Pose
 from .relations.context import RelationContext
@@ -31,6 +31,10 @@ from .relations.rules import install_relation_rules
 if TYPE_CHECKING:
     from .costmaps import LocationCostmap
     from .world import World
+
+
+#: The most solutions :meth:`SpatialReasoner.resolve` returns at once.
+MAX_SOLUTIONS = 10_000
 
 
 @dataclass(frozen=True)
@@ -130,6 +134,14 @@ class SpatialReasoner:
         seed: int | np.random.Generator | None = 0,
         costmap_extent: Literal["world", "knowledge"] = "world",
     ) -> None:
+        from .world import World
+
+        if not isinstance(world, World):
+            raise InvalidInputError(f"world must be a World, got {type(world).__name__}")
+        if knowledge is not None and not isinstance(knowledge, Knowledge):
+            raise InvalidInputError(
+                f"knowledge must be a Knowledge (or None), got {type(knowledge).__name__}"
+            )
         self.world = world
         self.knowledge = knowledge if knowledge is not None else Knowledge.default()
         settings = self.knowledge.settings
@@ -187,30 +199,51 @@ class SpatialReasoner:
         return LocationDesignator(description, resolver=self.resolver)
 
     def placement(self, pose: Pose, designator: Designator | None = None) -> Placement:
-        """Wrap a solution pose with the surface under it and the validators' notes."""
+        """Wrap a solution pose with its support and the validators' notes.
+
+        The support is the highest surface under the pose's (x, y) whose top is at most 1 cm
+        above the pose (a pose on the floor under a table has no support).
+        """
         surface = self.world.surface_below(pose.x, pose.y)
+        if surface is not None and pose.z < surface.top_z_m - 0.01:
+            surface = None
         notes = self.notes(designator, pose) if designator is not None else {}
         return Placement(pose, None if surface is None else surface.name, **notes)
 
     def resolve(self, description: DescriptionLike | LocationDesignator, n: int = 1) -> Resolution:
-        """Resolve and return the first ``n`` solutions of the designator's chain.
+        """Resolve and return the first ``n`` distinct solutions of the designator's chain.
+
+        A solution equal to an earlier one (random sampling draws with replacement) is skipped;
+        after ``10 * n + 200`` such repeats in a row the chain counts as exhausted, so fewer
+        than ``n`` solutions may come back. ``n`` is at most :data:`MAX_SOLUTIONS`.
 
         Raises:
             DesignatorResolutionError: not even one solution (diagnostics in the message).
-            InvalidInputError: ``n < 1``, or a malformed description.
+            InvalidInputError: ``n`` is not a whole number in 1..MAX_SOLUTIONS, or the
+                description is malformed.
         """
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise InvalidInputError(f"n must be an integer >= 1, got {n!r}")
+        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_SOLUTIONS:
+            raise InvalidInputError(
+                f"n must be a whole number from 1 to {MAX_SOLUTIONS}, got {n!r}"
+            )
         start = time.perf_counter()
         designator = (
             description
             if isinstance(description, LocationDesignator)
             else self.location(description)
         )
-        solutions = []
+        solutions: list[Placement] = []
+        seen: set[Any] = set()
+        repeats = 0
         current: LocationDesignator | None = designator
-        while current is not None and len(solutions) < n:
-            solutions.append(self.placement(current.reference(), current))
+        while current is not None and len(solutions) < n and repeats <= 10 * n + 200:
+            solution = current.reference()
+            if solution in seen:
+                repeats += 1
+            else:
+                repeats = 0
+                seen.add(solution)
+                solutions.append(self.placement(solution, current))
             if len(solutions) < n:
                 current = current.next_solution()  # type: ignore[assignment]
         stats = designator.stream.stats if designator.stream is not None else None
@@ -234,7 +267,12 @@ class SpatialReasoner:
             else self.location(description)
         )
         self.resolver.check_keys(designator)
-        cm = self.resolver.costmaps.costmap(designator)
+        try:
+            cm = self.resolver.costmaps.costmap(designator)
+        except NoCandidatesError as e:
+            raise DesignatorResolutionError(
+                designator.description_text(), 0, {}, "no costmap", notes=[str(e)]
+            ) from e
         if cm is None:
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap rule applies"

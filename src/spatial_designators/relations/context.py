@@ -178,6 +178,15 @@ class RelationContext:
             "object type with geometry", type_name, self.world.object_types.names
         )
 
+    def floor_z(self, placed: PlacedInfo) -> float:
+        """The z (m) of the placed object's frame when it rests on the floor (0 yaw)."""
+        from ..world import FLOOR_Z_M
+
+        if placed.type is None or placed.type not in self.world.object_types.names:
+            return FLOOR_Z_M
+        points = self.world.object_types.shape(placed.type).points_in_object
+        return FLOOR_Z_M - float(points[:, 2].min())
+
     def resting_z(self, placed: PlacedInfo, surface: Surface) -> float:
         """The z (m) of the placed object's frame when it rests on ``surface`` (0 yaw)."""
         if placed.type is None or placed.type not in self.world.object_types.names:

@@ -6,7 +6,8 @@ towards its left).
 
 Also the support of every relation: ``(left-of plate-1)`` and friends add the footprint and the
 height of the surface ``plate-1`` stands on (the same function by name, so an explicit
-``(on ...)`` of that surface is not counted twice). The footprint is shrunk by the placed
+``(on ...)`` of that surface is not counted twice); a reference on the floor gives the floor's
+height. The footprint is shrunk by the placed
 object's footprint radius (half its diagonal), so it fits in any orientation; the height puts
 the object's lowest point on the surface top (its frame z from its geometry).
 """
@@ -50,6 +51,12 @@ RULES = """
     (costmap ?cm)
     (costmap-add-function ?_ (surface-footprint ?surface ?d) ?cm)
     (costmap-add-height-generator (surface-height ?surface ?d) ?cm))
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (?relation ?ref))
+    (relation-key ?relation)
+    (not (reference-support ?ref ?_))
+    (costmap ?cm)
+    (costmap-add-height-generator (floor-height ?d) ?cm))
 """
 
 
@@ -109,6 +116,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
     rb.register("surface-footprint", lambda s, d: footprint(ctx, s, d))
     rb.register("surface-height", lambda s, d: height(ctx, s, d))
     rb.register("surface-side", lambda s, d: side(ctx, s, d))
+    rb.register("floor-height", lambda d: constant_height_generator(ctx.floor_z(ctx.placed(d))))
 
     def reference_support(rb: RuleBase, args: tuple[Any, ...], s: Substitution):
         ref = walk(args[0], s)

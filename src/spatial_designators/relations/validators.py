@@ -8,8 +8,9 @@
   centre (a mug, a scanned mesh) the functions are evaluated exactly at that point, as no cell
   centre lies there. Without ``for``, a threshold or a costmap: unknown.
 * ``collision`` (priority 6): with ``(for OBJ)`` of a known type, the object placed at the pose
-  must not penetrate any other household object (contacts with the environment and the robot
-  are ignored: the support is the environment). The world is left exactly as it was.
+  must not penetrate any other household object, nor the environment by more than 1 cm
+  (resting on the support touches it; the robot is ignored). The world is left exactly as it
+  was.
 
 The costmap validator (priority 20) is the resolver's own.
 """
@@ -30,6 +31,10 @@ if TYPE_CHECKING:
     from ..costmaps import LocationCostmap
     from ..designators import Designator, Resolver
 
+#: Overlap with the environment (m) beyond which a placement is inside furniture. Real maps'
+#: mesh hulls stand a few millimetres above their surface boxes, so resting objects overlap
+#: them slightly.
+ENVIRONMENT_DEPTH_M = 0.01
 RELATION_THRESHOLD_PRIORITY = 5
 COLLISION_PRIORITY = 6
 
@@ -98,7 +103,11 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
             report = ctx.world.contacts(placed.name, candidate)
         else:
             report = ctx.world.probe_contacts(placed.type, candidate)
-        return Verdict.REJECT if report.collides("object") else Verdict.ACCEPT
+        if report.collides("object"):
+            return Verdict.REJECT
+        # inside furniture (deeper than semantic-map hulls stick out over their surfaces)
+        deep = any(c.distance_m < -ENVIRONMENT_DEPTH_M for c in report.environment)
+        return Verdict.REJECT if deep else Verdict.ACCEPT
 
     resolver.register_validator(
         "relation-threshold", relation_threshold, priority=RELATION_THRESHOLD_PRIORITY

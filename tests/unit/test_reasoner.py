@@ -1,0 +1,105 @@
+"""SpatialReasoner: input checks, distinct solutions, supports, floor references."""
+
+from __future__ import annotations
+
+import pytest
+
+from spatial_designators import DesignatorResolutionError, SpatialReasoner, describe
+from spatial_designators.errors import InvalidInputError
+from spatial_designators.reasoner import MAX_SOLUTIONS
+from spatial_designators.world import load_scene
+
+
+@pytest.fixture(scope="module")
+def world():
+    w = load_scene(
+        {
+            "environment": "kitchen",
+            "objects": [
+                {"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]},
+                {"name": "bottle-1", "type": "bottle", "position": [0.3, 0.5]},
+            ],
+        }
+    )
+    yield w
+    w.close()
+
+
+def test_bad_constructor_arguments(world):
+    with pytest.raises(InvalidInputError, match="World"):
+        SpatialReasoner(None)  # type: ignore[arg-type]
+    with pytest.raises(InvalidInputError, match="Knowledge"):
+        SpatialReasoner(world, knowledge=3)  # type: ignore[arg-type]
+    with pytest.raises(InvalidInputError, match="costmap_extent"):
+        SpatialReasoner(world, costmap_extent="room")  # type: ignore[arg-type]
+
+
+def test_n_is_bounded_and_solutions_are_distinct(world):
+    r = SpatialReasoner(world)
+    with pytest.raises(InvalidInputError, match=str(MAX_SOLUTIONS)):
+        r.resolve("((on kitchen_island_surface) (for cup-1))", n=MAX_SOLUTIONS + 1)
+    with pytest.raises(InvalidInputError):
+        r.resolve("((on kitchen_island_surface) (for cup-1))", n=0)
+    poses = [p.pose_in_world for p in r.resolve("((near plate-1) (for cup-1))", n=50).solutions]
+    assert len(poses) == 50 and len(set(poses)) == 50
+
+
+def test_a_chain_that_only_repeats_ends(world):
+    """A designator whose only candidate is one pose gives that pose once, then ends."""
+    r = SpatialReasoner(world)
+    one = r.resolve("((pose (0.3 0.3 0.0)))", n=3)
+    assert [p.pose_in_world.position for p in one.solutions] == [(0.3, 0.3, 0.0)]
+
+
+def test_floor_references_rest_objects_on_the_floor(world):
+    r = SpatialReasoner(world)
+    for p in r.resolve("((near bottle-1) (for cup-1))", n=10).solutions:
+        assert p.pose_in_world.z == pytest.approx(0.05)  # half the cup's height
+        assert p.support is None
+        world.add_object("cup-1", "cup", p.pose_in_world)
+        try:
+            assert "near" in describe(world, "cup-1", "bottle-1")
+            assert not world.contacts("cup-1").collides("object")
+            assert all(c.distance_m > -0.01 for c in world.contacts("cup-1").environment)
+        finally:
+            world.remove_object("cup-1")
+
+
+def test_poses_inside_furniture_are_rejected(world):
+    """A bottle at the foot of the island: nothing near it may end up inside the island."""
+    world.add_object("bottle-2", "bottle", (-0.62, 1.5))
+    try:
+        r = SpatialReasoner(world)
+        result = r.resolve("((near bottle-2) (for cup-1))", n=20)
+        assert result.rejections.get("collision", 0) > 0  # candidates inside the island
+        for p in result.solutions:
+            world.add_object("cup-1", "cup", p.pose_in_world)
+            try:  # at most 1 cm into any furniture
+                assert all(c.distance_m > -0.01 for c in world.contacts("cup-1").environment)
+            finally:
+                world.remove_object("cup-1")
+    finally:
+        world.remove_object("bottle-2")
+
+
+SMALL = """<?xml version="1.0"?>
+<robot name="small">
+  <link name="world"/>
+  <link name="stool_surface">
+    <collision><origin xyz="0 0 0.5"/><geometry><box size="0.2 0.2 0.02"/></geometry></collision>
+  </link>
+  <joint name="j" type="fixed"><parent link="world"/><child link="stool_surface"/></joint>
+</robot>
+"""
+
+
+def test_a_surface_too_small_is_a_resolution_error(tmp_path):
+    (tmp_path / "small.urdf").write_text(SMALL)
+    with load_scene({"environment": str(tmp_path / "small.urdf")}) as w:
+        r = SpatialReasoner(w)
+        with pytest.raises(DesignatorResolutionError, match=r"stool_surface.*too small for plate"):
+            r.costmap("((on stool_surface) (for plate-1))")
+        with pytest.raises(DesignatorResolutionError, match="too small"):
+            r.resolve("((on stool_surface) (for plate-1))")
+        # without a placed object the default 0.1 m object fits: the stool is its support
+        assert r.resolve("((on stool_surface))").solutions[0].support == "stool_surface"
