@@ -96,24 +96,50 @@ def _surface_point(world: World, rng: np.random.Generator, surface: str) -> tupl
     return (round(float(x), 3), round(float(y), 3))
 
 
-def random_objects(world: World, rng: np.random.Generator) -> list[dict[str, Any]]:
-    """Up to four collision-free reference objects on random surfaces (added to ``world``).
+def _floor_point(world: World, rng: np.random.Generator) -> tuple[float, float] | None:
+    """A random point of the kitchen floor with no surface above it, or None."""
+    for _ in range(20):
+        x, y = float(rng.uniform(-3.6, 1.6)), float(rng.uniform(-2.1, 3.1))
+        if world.surface_below(x, y) is None:
+            return (round(x, 3), round(y, 3))
+    return None
 
-    Never on the floor: relations to a reference on the floor have no support model yet (the
-    poses get z = 0 whatever the placed object's shape, and may lie under furniture).
+
+def random_objects(world: World, rng: np.random.Generator) -> list[dict[str, Any]]:
+    """Up to four collision-free reference objects (added to ``world``).
+
+    Mostly on the surfaces; about one in seven stands on the floor (relations to it rest the
+    placed object on the floor).
     """
     objects: list[dict[str, Any]] = []
-    for i in range(int(rng.integers(1, 5))):
+    wanted = int(rng.integers(1, 5))
+    for i in range(40):
+        if len(objects) >= wanted or (i >= 4 and objects):
+            break
         type_name = str(rng.choice(REFERENCE_TYPES))
         name = f"{type_name}-{i + 1}"
-        surface = str(rng.choice(SURFACES, p=(0.6, 0.2, 0.2)))
-        x, y = _surface_point(world, rng, surface)
+        point = _floor_point(world, rng) if rng.random() < 0.15 else None
+        if point is None:
+            surface = str(rng.choice(SURFACES, p=(0.6, 0.2, 0.2)))
+            point = _surface_point(world, rng, surface)
+        x, y = point
         world.add_object(name, type_name, (x, y))
-        if world.contacts(name).collides("object"):
+        report = world.contacts(name)
+        if report.collides("object") or any(c.distance_m < -0.01 for c in report.environment):
             world.remove_object(name)
             continue
         objects.append({"name": name, "type": type_name, "position": [x, y]})
     return objects
+
+
+def support_of(world: World, name: str) -> str | None:
+    """The surface object ``name`` rests on, or None (the floor)."""
+    obj = world.object(name)
+    x, y = obj.box_in_world.center.position[:2]
+    surface = world.surface_below(x, y)
+    if surface is None or abs(obj.aabb_in_world.min_m[2] - surface.top_z_m) > 0.01:
+        return None
+    return surface.name
 
 
 def random_case(seed: int, kitchen: World | None = None) -> Case:
@@ -206,13 +232,20 @@ def pose_problems(world: World, case: Case, placement: Any) -> list[str]:
     problems: list[str] = []
     try:
         obj = world.object(name)
-        expected_support = case.surface
-        if expected_support is None and case.relations:
-            expected_support = world.surface_below(
-                *world.object(case.relations[0][1]).box_in_world.center.position[:2]
-            ).name
-        if placement.support != expected_support:
-            problems.append(f"support {placement.support!r}, expected {expected_support!r}")
+        expected = {case.surface}
+        if case.surface is None and case.relations:
+            # references on different supports: the object goes on one of them
+            expected = {support_of(world, reference) for _, reference in case.relations}
+        expected_support = placement.support
+        if placement.support not in expected:
+            problems.append(
+                f"support {placement.support!r}, expected one of {sorted(map(str, expected))}"
+            )
+        elif expected_support is None:  # on the floor, not inside furniture
+            if abs(obj.aabb_in_world.min_m[2]) > 2e-3:
+                problems.append(f"lowest point at z {obj.aabb_in_world.min_m[2]:.4f} m, floor 0")
+            if any(c.distance_m < -0.01 for c in world.contacts(name).environment):
+                problems.append("inside furniture")
         else:
             surface = world.surface(expected_support)
             if abs(obj.aabb_in_world.min_m[2] - surface.top_z_m) > 2e-3:

@@ -7,7 +7,7 @@ towards its left).
 Also the support of every relation: ``(left-of plate-1)`` and friends add the footprint and the
 height of the surface ``plate-1`` stands on (the same function by name, so an explicit
 ``(on ...)`` of that surface is not counted twice); a reference on the floor gives the floor's
-height. The footprint is shrunk by the placed
+height, unless an ``(on SURFACE)`` says where the object goes. The footprint is shrunk by the placed
 object's footprint radius (half its diagonal), so it fits in any orientation; the height puts
 the object's lowest point on the surface top (its frame z from its geometry).
 """
@@ -55,6 +55,7 @@ RULES = """
     (desig-prop ?d (?relation ?ref))
     (relation-key ?relation)
     (not (reference-support ?ref ?_))
+    (not (desig-prop ?d (on ?_)))
     (costmap ?cm)
     (costmap-add-height-generator (floor-height ?d) ?cm))
 """
