@@ -152,21 +152,29 @@ def narrow_phase(
         points = pybullet.getClosestPoints(
             body, other, d, linkIndexA=link, linkIndexB=other_link, physicsClientId=cid
         )
-        if not points:
-            continue
-        best = min(points, key=_distance)
-        distance = float(best[8])
-        out.append(
-            Contact(
-                part,
-                entry.category,
-                entry.name,
-                entry.link_names[other_link + 1],
-                distance,
-                best[6],
-                distance < -penetration_tolerance_m,
-            )
-        )
+        if points:
+            out.append(closest_contact(part, entry, other_link, points, penetration_tolerance_m))
+
+
+def closest_contact(
+    part: str,
+    entry: BodyEntry,
+    other_link: int,
+    points: Iterable[tuple],  # type: ignore[type-arg]
+    penetration_tolerance_m: float,
+) -> Contact:
+    """The :class:`Contact` of the closest of pybullet's ``getClosestPoints`` results."""
+    best = min(points, key=_distance)
+    distance = float(best[8])
+    return Contact(
+        part,
+        entry.category,
+        entry.name,
+        entry.link_names[other_link + 1],
+        distance,
+        best[6],
+        distance < -penetration_tolerance_m,
+    )
 
 
 def _distance(point: tuple) -> float:  # type: ignore[type-arg]

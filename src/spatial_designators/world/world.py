@@ -378,21 +378,12 @@ class World(WorldCore):
                 collisionShapeOrientationA=pose_in_world.orientation,
                 physicsClientId=cid,
             )
-            if not found:
-                continue
-            best = min(found, key=lambda q: q[8])
-            distance = float(best[8])
-            out.append(
-                Contact(
-                    part,
-                    entry.category,
-                    entry.name,
-                    entry.link_names[other_link + 1],
-                    distance,
-                    best[6],
-                    distance < -penetration_tolerance_m,
+            if found:
+                out.append(
+                    collisions.closest_contact(
+                        part, entry, other_link, found, penetration_tolerance_m
+                    )
                 )
-            )
         return collisions.report(part, out, penetration_tolerance_m, touch_distance_m)
 
     def _probe_shape(self, object_type: str) -> tuple[int, np.ndarray]:
