@@ -66,6 +66,14 @@ UNSATISFIABLE = {
     "exhausted_priority_map": f"({ON} (context table-setting) (object-count 1) (for plate-9))",
     "vanished_costmap": f"((left-of plate-1) (right-of plate-1) (near plate-1) {FORK})",
 }
+# With the PR2 and a 6 x 6 m slab at knee height: the robot fits nowhere, every
+# reachability check (IK and base search, the expensive validators) fails.
+ROBOT_UNSATISFIABLE = {
+    "unreachable_put_down": f"((left-of plate-1) (near plate-1) {FORK} (reachable-by pr2))",
+    "unreachable_on": f"({ON} (for plate-9) (reachable-by pr2))",
+    "no_base_to_reach": "((to reach) (obj plate-1))",
+    "no_base_to_see": "((to see) (obj plate-1))",
+}
 
 
 def rss_mb() -> float:
@@ -136,6 +144,8 @@ def unsatisfiable() -> dict[str, float]:
     with tempfile.TemporaryDirectory() as folder:
         slab = Path(folder) / "slab.urdf"
         slab.write_text(SLAB_URDF)
+        big = Path(folder) / "floor_slab.urdf"
+        big.write_text(SLAB_URDF.replace("3.0 3.0 0.3", "6.0 6.0 0.2"))
         scene = {
             **SCENE,
             "object_types": {"slab": {"urdf": str(slab)}},
@@ -144,22 +154,39 @@ def unsatisfiable() -> dict[str, float]:
                 {"name": "slab-1", "type": "slab", "position": [-1.07, 1.72, 1.0]},
             ],
         }
+        blocked = {
+            **scene,
+            "robot": {"type": "pr2", "base": [0.45, 0.6, 0.0]},
+            "object_types": {"slab": {"urdf": str(slab)}, "floor_slab": {"urdf": str(big)}},
+            "objects": [
+                *SCENE["objects"],
+                {"name": "slab-1", "type": "floor_slab", "position": [-1.07, 1.72, 0.3]},
+            ],
+        }
         out = {}
-        with load_scene(scene) as world:
-            for key, description in UNSATISFIABLE.items():
-                worst = 0.0
-                for seed in range(5):
-                    reasoner = SpatialReasoner(world, seed=seed)
-                    start = time.perf_counter()
-                    try:
-                        reasoner.resolve(description)
-                    except DesignatorResolutionError:
-                        pass
-                    else:
-                        raise AssertionError(f"{description} was resolved")
-                    worst = max(worst, time.perf_counter() - start)
-                out[key] = round(worst, 4)
+        for world_scene, cases in ((scene, UNSATISFIABLE), (blocked, ROBOT_UNSATISFIABLE)):
+            out.update(_time_failures(world_scene, cases))
         return out
+
+
+def _time_failures(scene: dict, cases: dict[str, str]) -> dict[str, float]:
+    """Worst seconds over 5 seeds each impossible designator of ``cases`` takes to fail."""
+    out = {}
+    with load_scene(scene) as world:
+        for key, description in cases.items():
+            worst = 0.0
+            for seed in range(5):
+                reasoner = SpatialReasoner(world, seed=seed)
+                start = time.perf_counter()
+                try:
+                    reasoner.resolve(description)
+                except DesignatorResolutionError:
+                    pass
+                else:
+                    raise AssertionError(f"{description} was resolved")
+                worst = max(worst, time.perf_counter() - start)
+            out[key] = round(worst, 4)
+    return out
 
 
 def main() -> None:

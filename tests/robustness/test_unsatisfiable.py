@@ -134,3 +134,47 @@ def test_the_priority_sampler_yields_each_cell_once_then_ends():
     cells = list(PrioritySampler().cells(cm, None))
     assert len(cells) == len(set(cells)) == int((cm.window_matrix > 0).sum())
     assert list(PrioritySampler().cells(cm, None)) == cells  # a second stream: same, finite
+
+
+ROBOT_CASES = {
+    "reachable-by": (
+        f"((left-of plate-1) (near plate-1) (for fork-9) (on {ISLAND}) (reachable-by pr2))"
+    ),
+    "reachable-by-on": f"((on {ISLAND}) (for plate-9) (reachable-by pr2))",
+    "to-reach": "((to reach) (obj plate-1))",
+    "to-see": "((to see) (obj plate-1))",
+}
+
+
+@pytest.fixture(scope="module")
+def blocked(tmp_path_factory):
+    """The kitchen and the PR2 with a 6 x 6 m slab at knee height: the robot fits nowhere."""
+    folder = tmp_path_factory.mktemp("blocked")
+    (folder / "slab.urdf").write_text(SLAB_URDF.replace("3.0 3.0 0.3", "6.0 6.0 0.2"))
+    world = load_scene(
+        {
+            "environment": "kitchen",
+            "robot": {"type": "pr2", "base": [0.45, 0.6, 0.0]},
+            "object_types": {"slab": {"urdf": str(folder / "slab.urdf")}},
+            "objects": [
+                {"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]},
+                {"name": "slab-1", "type": "slab", "position": [-1.07, 1.72, 0.3]},
+            ],
+        }
+    )
+    yield world
+    world.close()
+
+
+@pytest.mark.parametrize("case", sorted(ROBOT_CASES))
+def test_impossible_robot_designators_end_within_a_second(blocked, case):
+    """Reachability checks cost tens of ms each: the search still ends in bounded time."""
+    before = world_state(blocked)
+    reasoner = SpatialReasoner(blocked, seed=2)
+    error, seconds = resolve_failure(reasoner, ROBOT_CASES[case])
+    assert seconds < LIMIT_S, (seconds, str(error))
+    assert sum(error.rejections.values()) == error.candidates > 0
+    if case.startswith("reachable-by"):
+        assert error.rejections["reachable-by"] == reasoner.robot.max_unreachable_in_a_row
+        assert "cannot be put down by the robot" in str(error)
+    assert world_state(blocked) == before

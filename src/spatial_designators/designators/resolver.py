@@ -107,13 +107,19 @@ class SolutionStream:
                     f"{type(e).__name__}: {e}"
                 ) from e
 
-    def _judge(self, candidate: Any) -> tuple[bool, str | None]:
-        """Run the validators; return (valid, name of the rejecting validator)."""
+    def _judge(self, candidate: Any) -> tuple[bool, str | None, str | None]:
+        """Run the validators; return (valid, rejecting validator, reason to stop searching).
+
+        A validator that raises :class:`NoCandidatesError` rejects the candidate and ends the
+        stream (it knows no later candidate can pass, e.g. after many expensive failures).
+        """
         state = Verdict.UNKNOWN
         maybe_by: str | None = None
         for entry in self._validators:
             try:
                 verdict = as_verdict(entry.function(self._designator, candidate))
+            except NoCandidatesError as e:
+                return False, entry.name, str(e)
             except SpatialDesignatorError:
                 raise
             except Exception as e:
@@ -122,11 +128,11 @@ class SolutionStream:
                     f"{type(e).__name__}: {e}"
                 ) from e
             if verdict is Verdict.REJECT:
-                return False, entry.name
+                return False, entry.name, None
             if verdict is Verdict.MAYBE_REJECT and state is not Verdict.ACCEPT:
                 maybe_by = entry.name
             state = combine(state, verdict)
-        return is_valid(state), maybe_by
+        return is_valid(state), maybe_by, None
 
     def next_solution_or_none(self) -> Any:
         """The next valid candidate, or the end sentinel when the stream has ended."""
@@ -155,11 +161,14 @@ class SolutionStream:
             generator_name, candidate = item
             stats.candidates += 1
             stats.by_generator[generator_name] += 1
-            valid, rejected_by = self._judge(candidate)
+            valid, rejected_by, stop = self._judge(candidate)
             if valid:
                 stats.accepted += 1
                 return candidate
             stats.rejections[rejected_by or "?"] += 1
+            if stop is not None:
+                stats.reason = f"validator '{rejected_by}' ended the search: {stop}"
+                return _STREAM_END
             consecutive += 1
             if consecutive > self._limit:
                 stats.reason = (

@@ -48,7 +48,7 @@ from ..costmaps import CostFunction, LocationCostmap, Workspace
 from ..costmaps import angle_to_point_generator as _facing
 from ..costmaps import constant_height_generator as _height
 from ..designators import Verdict
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, NoCandidatesError
 from ..pose import Pose, normalize_angle
 from .base_costmap import BaseRing, FloorOccupancy, base_costmap, base_functions
 from .targets import NoRobotError as NoRobotError
@@ -98,6 +98,8 @@ class RobotReasoning:
         visible_fraction_threshold: Least unoccluded ray fraction of ``to see`` (0.5).
         max_base_candidates: Base poses fully checked per ``reachable-by`` candidate (20).
         max_base_samples: Base poses drawn per ``reachable-by`` candidate at most (200).
+        max_unreachable_in_a_row: ``reachable-by`` failures in a row after which a
+            designator's search ends (12).
         table_setting_reachability: Check ``(context table-setting)`` designators for
             reachability when the world has a robot (True).
         occupancy: The cached free-floor rasters.
@@ -111,6 +113,8 @@ class RobotReasoning:
         self.visible_fraction_threshold = VISIBLE_FRACTION_THRESHOLD
         self.max_base_candidates = 20
         self.max_base_samples = 200
+        self.max_unreachable_in_a_row = 12
+        self._unreachable: weakref.WeakKeyDictionary[Designator, int] = weakref.WeakKeyDictionary()
         self.table_setting_reachability = True
         self.occupancy = FloorOccupancy(reasoner.world)
         self._workspace = Workspace()
@@ -314,12 +318,27 @@ class RobotReasoning:
         return reachability_robot(self.world, designator, self.table_setting_reachability)
 
     def validate_reachable_by(self, designator: Designator, candidate: Any) -> Verdict:
-        """Put-down designators: some base pose lets an arm put the object at the pose."""
+        """Put-down designators: some base pose lets an arm put the object at the pose.
+
+        Each check searches base poses with IK (tens of ms when it fails), so after
+        :attr:`max_unreachable_in_a_row` failures in a row for one designator chain the
+        search ends (:class:`NoCandidatesError`): an impossible put-down fails in well under a
+        second instead of running to the resolver's 200 consecutive rejections.
+        """
         if not isinstance(candidate, Pose) or self.reachability_robot(designator) is None:
             return Verdict.UNKNOWN
         solution = self.put_down_solution(designator, candidate)
+        first = designator.first()
         if solution is None:
+            failures = self._unreachable.get(first, 0) + 1
+            self._unreachable[first] = failures
+            if failures >= self.max_unreachable_in_a_row:
+                raise NoCandidatesError(
+                    f"{failures} candidates in a row cannot be put down by the robot "
+                    f"(limit {self.max_unreachable_in_a_row})"
+                )
             return Verdict.REJECT
+        self._unreachable[first] = 0
         self._annotate(designator, candidate, solution)
         return Verdict.ACCEPT
 
