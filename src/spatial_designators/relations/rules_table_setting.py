@@ -3,7 +3,7 @@
 The slot points of cram-reference 5.5 (the HEAD algorithm, our kitchen's knowledge values)
 spread N places along the two long edges of the surface; the cost function is non-zero within
 the position-deviation radius of each slot point. Departure, documented: inside each disc the
-value falls linearly from 1 at the slot point to 0.5 at the rim (CRAM: a flat 1), so that the
+value falls linearly from 1 at the slot point to 0.85 at the rim (CRAM: a flat 1), so that the
 priority sampler proposes the slot centres first while random sampling still covers the disc.
 """
 
@@ -26,6 +26,9 @@ MODULE = "relations.table-setting"
 CONTEXTS = ("table-setting",)
 #: CRAM 2012 "slot-generator" score.
 SLOT_SCORE = 5.0
+#: How much the slot value drops from the slot point to the rim of its disc: little enough that
+#: the whole disc passes the plate's relation threshold (0.8 of the maximum).
+RIM_DROP = 0.15
 #: Hard cap on object-count before the slot rule caps it to what fits.
 MAX_OBJECT_COUNT = 10_000
 
@@ -88,7 +91,7 @@ def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:
         best = None
         for sx, sy in zip(px, py, strict=True):
             d = np.sqrt((x_m - sx) ** 2 + (y_m - sy) ** 2)
-            v = np.where(d <= radius, 1.0 - 0.5 * d / radius, 0.0)
+            v = np.where(d <= radius, 1.0 - RIM_DROP * d / radius, 0.0)
             best = v if best is None else np.maximum(best, v)
         return best
 

@@ -96,10 +96,10 @@ class RobotReasoning:
 
     Attributes:
         visible_fraction_threshold: Least unoccluded ray fraction of ``to see`` (0.5).
-        max_base_candidates: Base poses fully checked per ``reachable-by`` candidate (20).
+        max_base_candidates: Base poses fully checked per ``reachable-by`` candidate (12).
         max_base_samples: Base poses drawn per ``reachable-by`` candidate at most (200).
         max_unreachable_in_a_row: ``reachable-by`` failures in a row after which a
-            designator's search ends (12).
+            designator's search ends (15).
         table_setting_reachability: Check ``(context table-setting)`` designators for
             reachability when the world has a robot (True).
         occupancy: The cached free-floor rasters.
@@ -111,9 +111,9 @@ class RobotReasoning:
         self.reasoner = reasoner
         self.world = reasoner.world
         self.visible_fraction_threshold = VISIBLE_FRACTION_THRESHOLD
-        self.max_base_candidates = 20
+        self.max_base_candidates = 12
         self.max_base_samples = 200
-        self.max_unreachable_in_a_row = 12
+        self.max_unreachable_in_a_row = 15
         self._unreachable: weakref.WeakKeyDictionary[Designator, int] = weakref.WeakKeyDictionary()
         self.table_setting_reachability = True
         self.occupancy = FloorOccupancy(reasoner.world)
