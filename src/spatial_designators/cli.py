@@ -47,7 +47,11 @@ def _reasoner(args: argparse.Namespace):
     from .reasoner import SpatialReasoner
 
     world = _load_scene(args.scene)
-    reasoner = SpatialReasoner(world, seed=args.seed)
+    try:
+        reasoner = SpatialReasoner(world, seed=args.seed)
+    except BaseException:
+        world.close()
+        raise
     if args.sampler != "auto":
         reasoner.resolver.costmaps.choose_sampler = lambda d: args.sampler
     return world, reasoner

@@ -22,7 +22,12 @@ import numpy as np
 
 from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
-from .errors import DesignatorResolutionError, InvalidInputError, NoCandidatesError
+from .errors import (
+    DesignatorResolutionError,
+    InvalidDistributionError,
+    InvalidInputError,
+    NoCandidatesError,
+)
 from .knowledge import Knowledge, knowledge_facts
 from .pose import Pose
 from .relations.context import RelationContext
@@ -53,7 +58,7 @@ class Placement:
     pose_in_world: Pose
     support: str | None
     base: tuple[float, float, float] | None = None
-    arm: str | None = None
+    arm: Literal["left", "right"] | None = None
     joint_positions: tuple[float, ...] | None = None
 
     @property
@@ -259,7 +264,8 @@ class SpatialReasoner:
         """The merged costmap of a designator.
 
         Raises:
-            DesignatorResolutionError: no rule gives the designator a costmap.
+            DesignatorResolutionError: no rule gives the designator a costmap, or the product
+                of its cost functions is zero everywhere.
         """
         designator = (
             description
@@ -277,4 +283,10 @@ class SpatialReasoner:
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap rule applies"
             )
+        try:
+            cm.window_matrix  # noqa: B018 - computed now: a vanished product is reported here
+        except InvalidDistributionError as e:
+            raise DesignatorResolutionError(
+                designator.description_text(), 0, {}, "no costmap", notes=[str(e)]
+            ) from e
         return cm

@@ -92,3 +92,10 @@ def test_costmap_picture(scene, tmp_path, capsys):
     assert main(["costmap", scene, FORK, "--out", str(out)]) == 0
     data = out.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 1000
+
+
+def test_costmap_of_a_contradiction_exits_3(scene, tmp_path, capsys):
+    out = tmp_path / "none.png"
+    contradiction = "((left-of plate-1) (right-of plate-1) (for fork-1))"
+    assert main(["costmap", scene, contradiction, "--out", str(out)]) == 3
+    assert "zero everywhere" in capsys.readouterr().err and not out.exists()

@@ -64,7 +64,7 @@ class TableSettingConfig:
     clutter: int = 0
     table: str = TABLE
     counter: str = COUNTER
-    cup_type: str = "cup"
+    cup_type: Literal["cup", "mug"] = "cup"
     stop_on_failure: bool = False
     stability_duration_s: float = 0.1
 
