@@ -35,6 +35,20 @@ class InvalidInputError(SpatialDesignatorError, ValueError):
     """A value handed to the library is malformed (wrong type, NaN, out of range, ...)."""
 
 
+class FieldError(InvalidInputError):
+    """A value of a structured document (scene file, knowledge base) is wrong.
+
+    The message is ``"<field>: <what is wrong>"``.
+
+    Attributes:
+        field: The path of the offending field, e.g. ``"objects[2].type"``.
+    """
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        super().__init__(f"{field}: {message}")
+
+
 class UnknownNameError(InvalidInputError, KeyError):
     """A name (key, relation, type, object, surface, ...) is not known.
 
@@ -171,16 +185,8 @@ class ModelLoadError(WorldError):
     """A URDF or mesh file does not exist, does not parse, or names an unresolvable package."""
 
 
-class SceneFileError(InvalidInputError):
-    """A scene file is malformed; the message names the offending field.
-
-    Attributes:
-        field: The JSON path of the offending field, e.g. ``"objects[2].type"``.
-    """
-
-    def __init__(self, field: str, message: str) -> None:
-        self.field = field
-        super().__init__(f"{field}: {message}")
+class SceneFileError(FieldError):
+    """A scene file is malformed; ``field`` is the JSON path, e.g. ``"objects[2].type"``."""
 
 
 class KinematicsError(SpatialDesignatorError):

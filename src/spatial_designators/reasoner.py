@@ -22,12 +22,7 @@ import numpy as np
 
 from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
-from .errors import (
-    DesignatorResolutionError,
-    InvalidDistributionError,
-    InvalidInputError,
-    NoCandidatesError,
-)
+from .errors import DesignatorResolutionError, InvalidInputError, NoCandidatesError
 from .knowledge import Knowledge, knowledge_facts
 from .pose import Pose
 from .relations.context import RelationContext
@@ -199,6 +194,13 @@ class SpatialReasoner:
         height = math.ceil((ymax - oy) / resolution_m) * resolution_m
         return [f"(costmap-size {width!r} {height!r})", f"(costmap-origin {ox!r} {oy!r})"]
 
+    def _as_designator(
+        self, description: DescriptionLike | LocationDesignator
+    ) -> LocationDesignator:
+        if isinstance(description, LocationDesignator):
+            return description
+        return self.location(description)
+
     def location(self, description: DescriptionLike) -> LocationDesignator:
         """A new location designator resolved by this reasoner."""
         return LocationDesignator(description, resolver=self.resolver)
@@ -232,11 +234,7 @@ class SpatialReasoner:
                 f"n must be a whole number from 1 to {MAX_SOLUTIONS}, got {n!r}"
             )
         start = time.perf_counter()
-        designator = (
-            description
-            if isinstance(description, LocationDesignator)
-            else self.location(description)
-        )
+        designator = self._as_designator(description)
         solutions: list[Placement] = []
         seen: set[Any] = set()
         repeats = 0
@@ -267,14 +265,10 @@ class SpatialReasoner:
             DesignatorResolutionError: no rule gives the designator a costmap, or the product
                 of its cost functions is zero everywhere.
         """
-        designator = (
-            description
-            if isinstance(description, LocationDesignator)
-            else self.location(description)
-        )
+        designator = self._as_designator(description)
         self.resolver.check_keys(designator)
         try:
-            cm = self.resolver.costmaps.costmap(designator)
+            cm = self.resolver.costmaps.computed_costmap(designator)
         except NoCandidatesError as e:
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap", notes=[str(e)]
@@ -283,10 +277,4 @@ class SpatialReasoner:
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap rule applies"
             )
-        try:
-            cm.window_matrix  # noqa: B018 - computed now: a vanished product is reported here
-        except InvalidDistributionError as e:
-            raise DesignatorResolutionError(
-                designator.description_text(), 0, {}, "no costmap", notes=[str(e)]
-            ) from e
         return cm

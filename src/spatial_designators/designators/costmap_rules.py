@@ -127,6 +127,21 @@ class CostmapSupport:
         self._cache[first] = cm
         return cm
 
+    def computed_costmap(self, designator: Designator) -> LocationCostmap | None:
+        """:meth:`costmap` with its matrix computed, or None if no rule applies.
+
+        Raises:
+            NoCandidatesError: a rule found the designator impossible, or the product of its
+                cost functions vanishes (the message names them).
+        """
+        cm = self.costmap(designator)
+        if cm is not None:
+            try:
+                cm.window_matrix  # noqa: B018 - computed here so a vanished product is reported
+            except InvalidDistributionError as e:
+                raise NoCandidatesError(f"costmap: {e}") from e
+        return cm
+
     def sampler_for(self, designator: Designator) -> Sampler:
         """The sampler for ``designator``: its ``(sampler ...)`` property or the policy."""
         name = designator.get("sampler")
@@ -140,15 +155,10 @@ class CostmapSupport:
 
     def generate(self, designator: Designator) -> Iterator[Pose]:
         """Poses sampled from the designator's merged costmap (none without a costmap)."""
-        cm = self.costmap(designator)
+        cm = self.computed_costmap(designator)
         if cm is None:
             return iter(())
-        sampler = self.sampler_for(designator)
-        try:
-            cm.window_matrix  # noqa: B018 - compute now so a vanished product is reported here
-        except InvalidDistributionError as e:
-            raise NoCandidatesError(f"costmap: {e}") from e
-        return cm.poses(sampler, self._resolver.rng)
+        return cm.poses(self.sampler_for(designator), self._resolver.rng)
 
     def validate(self, designator: Designator, candidate: Any) -> Verdict:
         """The costmap validator (cram-reference 9.1)."""

@@ -24,7 +24,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import InvalidInputError, UnknownNameError
+from ..errors import FieldError, UnknownNameError
 from .model import (
     SHAPE_CLASSES,
     SUPPORT_SIDES,
@@ -49,16 +49,11 @@ candidate pose, so a huge count would make one cell's candidates exhaust memory.
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
 
 
-class KnowledgeValueError(InvalidInputError):
+class KnowledgeValueError(FieldError):
     """A knowledge value is missing, of the wrong type or out of range.
 
-    Attributes:
-        field: The dotted path of the offending field, e.g. ``"types.plate.padding_m"``.
+    ``field`` is the dotted path, e.g. ``"types.plate.padding_m"``.
     """
-
-    def __init__(self, field: str, message: str) -> None:
-        self.field = field
-        super().__init__(f"{field}: {message}")
 
 
 class UnknownKnowledgeKeyError(UnknownNameError):
