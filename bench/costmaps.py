@@ -32,6 +32,7 @@ from spatial_designators.costmaps import (
     RangeCost,
     Workspace,
 )
+from spatial_designators.outputs import native_output_to_stderr
 
 REF_XY = (0.3, 0.2)  # the reference object (a plate), m
 SIGMA_M = 1.0
@@ -251,4 +252,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
+        main()

@@ -13,6 +13,7 @@ import statistics
 import time
 
 from spatial_designators import SpatialReasoner
+from spatial_designators.outputs import native_output_to_stderr
 from spatial_designators.world import load_scene
 
 ISLAND = "kitchen_island_surface"
@@ -76,4 +77,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
+        main()

@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 
+from spatial_designators.outputs import native_output_to_stderr
 from spatial_designators.pose import Pose
 from spatial_designators.robot.ik import PR2IK
 from spatial_designators.robot.kinematics import PR2Kinematics
@@ -120,4 +121,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
+        main()

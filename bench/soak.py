@@ -8,10 +8,19 @@ Prints one JSON object:
 * ``leaked_clients``: connected pybullet clients after creating and closing ``--worlds``
   worlds, minus before (target 0);
 * ``worst_unsatisfiable_s``: the slowest of several impossible designators (every candidate
-  collides, priority and random sampled; a priority-sampled map that runs out of cells; a
-  costmap that vanishes), each failing with ``DesignatorResolutionError`` at the default limit
-  of 200 consecutive rejections, s (target < 1);
-* ``unsatisfiable_s``: each of those, s; ``resolutions``, ``worlds``, ``seconds``.
+  collides, priority and random sampled, for a new or an existing object; a priority-sampled
+  map that runs out of cells; costmaps that vanish; robot designators where the robot fits
+  nowhere), each failing with ``DesignatorResolutionError`` at the default limit of 200
+  consecutive rejections, s (target < 1);
+* ``unsatisfiable_s``: each of those, s;
+* ``finite_chain_s``: every solution of a priority-sampled chain over a finite map, then its
+  end, s (target < 5);
+* ``time_limit_overrun_s``: how far past ``max_seconds = 0.2`` an endless search runs, s
+  (target < 1);
+* ``resolutions``, ``worlds``, ``seconds``.
+
+The tests (``tests/robustness/test_unsatisfiable.py``) assert the bounded work of the same
+cases (candidates, validator verdicts, base poses, IK calls), never these seconds.
 
 Run: ``python bench/soak.py`` (a minute or two); ``--resolutions 1000 --worlds 100`` is quick.
 """
@@ -29,6 +38,7 @@ from pathlib import Path
 import pybullet
 
 from spatial_designators import DesignatorResolutionError, SpatialDesignatorError, SpatialReasoner
+from spatial_designators.outputs import native_output_to_stderr
 from spatial_designators.world import World, load_scene
 
 ISLAND = "kitchen_island_surface"
@@ -62,10 +72,19 @@ FORK = f"(for fork-9) {ON}"
 UNSATISFIABLE = {
     "collides_priority": f"((left-of plate-1) (near plate-1) {FORK})",
     "collides_random": f"((on {ISLAND}) (for cup-9))",
+    "collides_priority_explicit": f"((on {ISLAND}) (for cup-9) (sampler priority))",
     "collides_mug": f"((right-of plate-1) (behind plate-1) (near plate-1) (for mug-9) {ON})",
+    "collides_existing_object": f"((on {ISLAND}) (for cup-1))",
     "exhausted_priority_map": f"({ON} (context table-setting) (object-count 1) (for plate-9))",
     "vanished_costmap": f"((left-of plate-1) (right-of plate-1) (near plate-1) {FORK})",
+    "vanished_near_far": "((near plate-1) (far-from plate-1) (for fork-1) (sampler priority))",
+    "vanished_other_table": "((near plate-1) (on table_surface) (for fork-1) (sampler random))",
+    "vanished_slots": (
+        f"({ON} (context table-setting) (object-count 4) (for plate-2) (far-from cup-1)"
+        " (near cup-1))"
+    ),
 }
+FINITE_CHAIN = f"({ON} (context table-setting) (object-count 1) (for plate-9))"
 # With the PR2 and a 6 x 6 m slab at knee height: the robot fits nowhere, every
 # reachability check (IK and base search, the expensive validators) fails.
 ROBOT_UNSATISFIABLE = {
@@ -139,8 +158,8 @@ def soak_worlds(count: int) -> int:
     return connected_clients() - before
 
 
-def unsatisfiable() -> dict[str, float]:
-    """Seconds each impossible designator takes to fail at the default limit."""
+def unsatisfiable() -> tuple[dict[str, float], float]:
+    """Seconds each impossible designator takes to fail; the time-limit overrun, s."""
     with tempfile.TemporaryDirectory() as folder:
         slab = Path(folder) / "slab.urdf"
         slab.write_text(SLAB_URDF)
@@ -148,6 +167,7 @@ def unsatisfiable() -> dict[str, float]:
         big.write_text(SLAB_URDF.replace("3.0 3.0 0.3", "6.0 6.0 0.2"))
         scene = {
             **SCENE,
+            "allow_overlaps": True,  # the slab lies on the plate and the cup on purpose
             "object_types": {"slab": {"urdf": str(slab)}},
             "objects": [
                 *SCENE["objects"],
@@ -166,7 +186,34 @@ def unsatisfiable() -> dict[str, float]:
         out = {}
         for world_scene, cases in ((scene, UNSATISFIABLE), (blocked, ROBOT_UNSATISFIABLE)):
             out.update(_time_failures(world_scene, cases))
-        return out
+        return out, _time_limit_overrun(scene)
+
+
+def _time_limit_overrun(scene: dict) -> float:
+    """Seconds past ``max_seconds = 0.2`` an endless search (10**9 rejections allowed) takes."""
+    with load_scene(scene) as world:
+        reasoner = SpatialReasoner(world, seed=0)
+        reasoner.resolver.max_consecutive_rejections = 10**9
+        reasoner.resolver.max_seconds = 0.2
+        start = time.perf_counter()
+        try:
+            reasoner.resolve(UNSATISFIABLE["collides_random"])
+        except DesignatorResolutionError:
+            pass
+        else:
+            raise AssertionError("the endless search was resolved")
+        return round(time.perf_counter() - start - 0.2, 4)
+
+
+def finite_chain() -> float:
+    """Seconds to draw every solution of a priority-sampled chain over a finite map."""
+    with load_scene(SCENE) as world:
+        start = time.perf_counter()
+        designator = SpatialReasoner(world, seed=0).location(FINITE_CHAIN)
+        count = sum(1 for _ in designator.solutions())
+        if count == 0 or designator.current().next_solution() is not None:
+            raise AssertionError(f"the chain of {FINITE_CHAIN} did not end after {count}")
+        return round(time.perf_counter() - start, 4)
 
 
 def _time_failures(scene: dict, cases: dict[str, str]) -> dict[str, float]:
@@ -196,7 +243,8 @@ def main() -> None:
     parser.add_argument("--worlds", type=int, default=1_000)
     args = parser.parse_args()
     start = time.perf_counter()
-    times = unsatisfiable()
+    times, overrun = unsatisfiable()
+    chain_s = finite_chain()
     growth, failures = soak_resolutions(args.resolutions, args.warmup)
     leaked = soak_worlds(args.worlds)
     out = {
@@ -204,14 +252,23 @@ def main() -> None:
         "leaked_clients": leaked,
         "worst_unsatisfiable_s": max(times.values()),
         "unsatisfiable_s": times,
+        "finite_chain_s": chain_s,
+        "time_limit_overrun_s": overrun,
         "resolutions": args.resolutions,
         "failed_resolutions": failures,
         "worlds": args.worlds,
         "seconds": round(time.perf_counter() - start, 1),
-        "targets": {"memory_growth_mb": 50.0, "leaked_clients": 0, "worst_unsatisfiable_s": 1.0},
+        "targets": {
+            "memory_growth_mb": 50.0,
+            "leaked_clients": 0,
+            "worst_unsatisfiable_s": 1.0,
+            "finite_chain_s": 5.0,
+            "time_limit_overrun_s": 1.0,
+        },
     }
     print(json.dumps(out))
 
 
 if __name__ == "__main__":
-    main()
+    with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
+        main()

@@ -15,6 +15,7 @@ import statistics
 import sys
 import time
 
+from spatial_designators.outputs import native_output_to_stderr
 from spatial_designators.scenarios.table_setting import (
     TableSetting,
     TableSettingConfig,
@@ -59,4 +60,5 @@ def main(runs: int = 7) -> None:
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 7)
+    with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
+        main(int(sys.argv[1]) if len(sys.argv) > 1 else 7)

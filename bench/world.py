@@ -15,6 +15,7 @@ import json
 import statistics
 import time
 
+from spatial_designators.outputs import native_output_to_stderr
 from spatial_designators.pose import Pose
 from spatial_designators.world import World
 
@@ -99,4 +100,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
+        main()

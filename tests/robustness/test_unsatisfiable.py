@@ -1,14 +1,15 @@
-"""Impossible designators end quickly with DesignatorResolutionError and per-validator counts.
+"""Impossible designators end after bounded work with DesignatorResolutionError and counts.
 
 The worst cases make every candidate pay for the collision validator: a 3 x 3 m slab lies
-over the island, so every pose on it collides. Each case must end within 1 s at the default
-limit of 200 consecutive rejections (the thesis value), with the priority sampler, with the
-random sampler, and when the priority sampler runs out of cells before the limit.
+over the island, so every pose on it collides. Each case must end at the default limit of 200
+consecutive rejections (the thesis value), with the priority sampler, with the random sampler,
+and when the priority sampler runs out of cells before the limit. No test here measures time
+(CI machines are shared): each asserts the work done (candidates generated, validator verdicts,
+base poses checked, IK calls). The seconds are bench keys: ``bench/soak.py`` reports
+``worst_unsatisfiable_s`` over the same cases.
 """
 
 from __future__ import annotations
-
-import time
 
 import pytest
 from designator_gen import ISLAND, world_state
@@ -16,9 +17,11 @@ from designator_gen import ISLAND, world_state
 from spatial_designators import DesignatorResolutionError, SpatialReasoner
 from spatial_designators.costmaps import Grid, LocationCostmap, PrioritySampler, RangeCost
 from spatial_designators.designators import DEFAULT_MAX_CONSECUTIVE_REJECTIONS
+from spatial_designators.designators import stream as resolver_module
+from spatial_designators.robot.reachability import ARM_ATTEMPTS
 from spatial_designators.world import load_scene
 
-LIMIT_S = 1.0
+LIMIT = DEFAULT_MAX_CONSECUTIVE_REJECTIONS
 SLAB_URDF = """<robot name="slab"><link name="base">
 <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
 <collision><geometry><box size="3.0 3.0 0.3"/></geometry></collision></link></robot>"""
@@ -40,6 +43,7 @@ def covered(tmp_path_factory):
     world = load_scene(
         {
             "environment": "kitchen",
+            "allow_overlaps": True,  # the slab lies on the plate and the cup on purpose
             "object_types": {"slab": {"urdf": str(folder / "slab.urdf")}},
             "objects": [
                 {"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]},
@@ -52,21 +56,20 @@ def covered(tmp_path_factory):
     world.close()
 
 
-def resolve_failure(reasoner, description) -> tuple[DesignatorResolutionError, float]:
-    start = time.perf_counter()
+def resolve_failure(reasoner, description) -> DesignatorResolutionError:
     with pytest.raises(DesignatorResolutionError) as info:
         reasoner.resolve(description)
-    return info.value, time.perf_counter() - start
+    return info.value
 
 
 @pytest.mark.parametrize("case", sorted(COVERED))
-def test_all_rejected_ends_at_the_limit_within_a_second(covered, case):
+def test_all_rejected_ends_at_the_limit(covered, case):
+    """Every candidate collides: exactly limit + 1 candidates, each rejected once."""
     before = world_state(covered)
     reasoner = SpatialReasoner(covered, seed=1)
-    assert reasoner.resolver.max_consecutive_rejections == DEFAULT_MAX_CONSECUTIVE_REJECTIONS
-    error, seconds = resolve_failure(reasoner, COVERED[case])
-    assert seconds < LIMIT_S
-    assert error.candidates == DEFAULT_MAX_CONSECUTIVE_REJECTIONS + 1
+    assert reasoner.resolver.max_consecutive_rejections == LIMIT
+    error = resolve_failure(reasoner, COVERED[case])
+    assert error.candidates == LIMIT + 1
     assert sum(error.rejections.values()) == error.candidates
     assert error.rejections.get("collision", 0) > 0
     assert "201 consecutive candidates rejected (limit 200" in str(error)
@@ -80,22 +83,24 @@ def test_an_exhausted_priority_map_ends_before_the_limit(covered):
     reasoner = SpatialReasoner(covered)
     reasoner.resolver.max_consecutive_rejections = 10**9  # only the map can end it
     d = f"((on {ISLAND}) (context table-setting) (object-count 1) (for plate-9))"
-    error, seconds = resolve_failure(reasoner, d)
-    assert seconds < LIMIT_S
+    error = resolve_failure(reasoner, d)
     assert error.reason == "the generators have no more candidates"
-    assert 0 < error.candidates < DEFAULT_MAX_CONSECUTIVE_REJECTIONS
+    assert 0 < error.candidates < LIMIT
     assert sum(error.rejections.values()) == error.candidates
     assert error.candidates == int((reasoner.costmap(d).window_matrix > 0).sum())  # each once
 
 
 def test_a_solution_chain_on_a_finite_map_ends_with_none(world):
-    """A priority-sampled chain over k valid cells gives k solutions, then None."""
+    """A priority-sampled chain over k valid cells gives k solutions, then None.
+
+    Bounded work: the chain draws each cell of the finite map at most once.
+    """
     reasoner = SpatialReasoner(world)
     d = f"((on {ISLAND}) (context table-setting) (object-count 1) (for plate-9))"
-    start = time.perf_counter()
+    cells = int((reasoner.costmap(d).window_matrix > 0).sum())
     designator = reasoner.location(d)
     count = sum(1 for _ in designator.solutions())
-    assert 0 < count < 2000 and time.perf_counter() - start < 5 * LIMIT_S
+    assert 0 < count <= cells < 2000
     assert designator.current().next_solution() is None
 
 
@@ -110,21 +115,38 @@ def test_a_solution_chain_on_a_finite_map_ends_with_none(world):
     ],
 )
 def test_a_vanished_costmap_ends_at_once(world, description):
-    error, seconds = resolve_failure(SpatialReasoner(world), description)
-    assert seconds < LIMIT_S / 10
+    """No candidate is generated, so no validator runs."""
+    error = resolve_failure(SpatialReasoner(world), description)
     assert error.candidates == 0 and error.reason == "no generator produced a candidate"
+    assert error.rejections == {}
     assert any(n.startswith("costmap: ") for n in error.notes)
 
 
-def test_the_time_limit_bounds_a_huge_rejection_limit(covered):
-    """With max_seconds, even a limit of 10**9 rejections on a random (endless) map ends."""
+class TickingClock:
+    """A stand-in for the resolver's ``time`` module: each reading is 10 ms after the last."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def perf_counter(self) -> float:
+        self.now += 0.01
+        return self.now
+
+
+def test_the_time_limit_bounds_a_huge_rejection_limit(covered, monkeypatch):
+    """With max_seconds, even a limit of 10**9 rejections on a random (endless) map ends.
+
+    The resolver reads a clock that ticks 10 ms per reading (one reading per candidate), so
+    0.2 s of "work" is about 20 candidates, whatever the machine's speed.
+    """
+    monkeypatch.setattr(resolver_module, "time", TickingClock())
     reasoner = SpatialReasoner(covered)
     reasoner.resolver.max_consecutive_rejections = 10**9
     reasoner.resolver.max_seconds = 0.2
-    error, seconds = resolve_failure(reasoner, COVERED["random"])
+    error = resolve_failure(reasoner, COVERED["random"])
     assert error.reason == "time limit of 0.2 s reached"
-    assert seconds < 0.2 + LIMIT_S
-    assert error.rejections["collision"] == error.candidates > 0
+    assert 0 < error.candidates <= 20
+    assert error.rejections["collision"] == error.candidates
 
 
 def test_the_priority_sampler_yields_each_cell_once_then_ends():
@@ -166,15 +188,49 @@ def blocked(tmp_path_factory):
     world.close()
 
 
+def count_calls(monkeypatch, owner, name: str, counts: dict[str, int]) -> None:
+    """Count the calls of ``owner.name`` in ``counts[name]`` (the method still runs)."""
+    original = getattr(owner, name)
+    counts[name] = 0
+
+    def counted(*args, **kwargs):
+        counts[name] += 1
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(owner, name, counted)
+
+
 @pytest.mark.parametrize("case", sorted(ROBOT_CASES))
-def test_impossible_robot_designators_end_within_a_second(blocked, case):
-    """Reachability checks cost tens of ms each: the search still ends in bounded time."""
+def test_impossible_robot_designators_end_after_bounded_work(blocked, case, monkeypatch):
+    """Reachability checks cost tens of ms each: the search ends after a bounded number.
+
+    ``reachable-by`` ends after ``max_unreachable_in_a_row`` unreachable candidates, each
+    checking at most ``max_base_candidates`` base poses; ``to reach`` and ``to see`` check at
+    most one base pose per candidate and end at the consecutive-rejection limit. IK runs only
+    from a collision-free base, at most ``ARM_ATTEMPTS`` per arm.
+    """
     before = world_state(blocked)
     reasoner = SpatialReasoner(blocked, seed=2)
-    error, seconds = resolve_failure(reasoner, ROBOT_CASES[case])
-    assert seconds < LIMIT_S, (seconds, str(error))
+    robot = reasoner.robot
+    counts: dict[str, int] = {}
+    count_calls(monkeypatch, robot.checker, "base_is_free", counts)
+    count_calls(monkeypatch, robot.ik, "solve", counts)
+    count_calls(monkeypatch, robot.ik, "solve_position", counts)
+    count_calls(monkeypatch, robot.camera, "view", counts)
+    error = resolve_failure(reasoner, ROBOT_CASES[case])
     assert sum(error.rejections.values()) == error.candidates > 0
+    assert error.candidates <= LIMIT + 1
+    ik_calls = counts["solve"] + counts["solve_position"]
     if case.startswith("reachable-by"):
-        assert error.rejections["reachable-by"] == reasoner.robot.max_unreachable_in_a_row
+        assert error.rejections["reachable-by"] == robot.max_unreachable_in_a_row
         assert "cannot be put down by the robot" in str(error)
+        assert (
+            0
+            < counts["base_is_free"]
+            <= (robot.max_unreachable_in_a_row * robot.max_base_candidates)
+        )
+    else:
+        assert counts["base_is_free"] <= error.candidates
+        assert counts["view"] <= error.candidates
+    assert ik_calls <= 2 * ARM_ATTEMPTS * counts["base_is_free"]
     assert world_state(blocked) == before

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 
 from spatial_designators.errors import (
@@ -379,16 +377,21 @@ def test_deep_recursion_works(rb):
 
 
 def test_endless_recursion_raises_a_typed_error():
-    """A looping rule raises SolveDepthError naming the limit, quickly."""
+    """A looping rule raises SolveDepthError naming the limit, after bounded work.
+
+    The bound is the depth: the loop's host predicate is called once per level, so it runs at
+    most ``max_depth`` times before the error.
+    """
     rb = RuleBase(max_depth=5000)
-    rb.add("(<- (loop) (loop)) (<- (grow ?x) (grow (s ?x)))")
-    started = time.perf_counter()
+    calls = []
+    rb.register("tick", lambda: calls.append(1) is None)
+    rb.add("(<- (loop) (py-pred tick) (loop)) (<- (grow ?x) (grow (s ?x)))")
     with pytest.raises(SolveDepthError, match="5000") as info:
         list(rb.query("(loop)"))
     assert info.value.max_depth == 5000
+    assert 0 < len(calls) <= 5000
     with pytest.raises(SolveDepthError):
         list(rb.query("(grow 0)"))
-    assert time.perf_counter() - started < 5
 
 
 def test_default_depth_limit_catches_loops(rb):
