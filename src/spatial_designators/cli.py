@@ -1,15 +1,23 @@
 """The ``spatial-designators`` command line.
 
 Subcommands import their layers lazily so ``--help`` and ``--version`` stay fast. Exit codes:
-0 success, 2 bad input (message on stderr), 3 a designator could not be resolved.
+0 success, 2 bad input (message on stderr), 3 a designator could not be resolved, 130
+interrupted (Ctrl-C: one line on stderr, no traceback).
+
+While a command runs, file descriptor 1 points at stderr and ``sys.stdout`` at a copy of the
+real standard output (:func:`spatial_designators.outputs.native_output_to_stderr`): whatever
+native code (pybullet) prints goes to stderr, and stdout holds only what the command prints
+(``--json`` output is pure JSON).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from . import __version__
@@ -18,6 +26,18 @@ from .errors import DesignatorResolutionError, SpatialDesignatorError
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_UNRESOLVED = 3
+EXIT_INTERRUPTED = 130
+
+
+class _Interrupted(KeyboardInterrupt):
+    """A Ctrl-C with a note on what the command left behind."""
+
+
+def printable(text: object) -> str:
+    r"""``text`` with control and other non-printable characters escaped (``\x1b``, ``\n``)."""
+    return "".join(
+        c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in str(text)
+    )
 
 
 def _load_scene(scene: str):
@@ -69,10 +89,11 @@ def _cmd_resolve(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.to_json(), indent=2))
         return EXIT_OK
-    print(f"{result.designator.description_text()}")
+    print(printable(result.designator.description_text()))
     for i, p in enumerate(result.solutions, 1):
         x, y, z = p.pose_in_world.position
-        print(f"  {i}: ({x:+.3f}, {y:+.3f}, {z:+.3f}) m  yaw {p.yaw:+.3f} rad  on {p.support}")
+        on = printable(p.support)
+        print(f"  {i}: ({x:+.3f}, {y:+.3f}, {z:+.3f}) m  yaw {p.yaw:+.3f} rad  on {on}")
     rejected = ", ".join(f"{k} {v}" for k, v in sorted(result.rejections.items())) or "none"
     print(
         f"  {result.candidates} candidate(s), rejected: {rejected}, {1000 * result.seconds:.1f} ms"
@@ -81,15 +102,17 @@ def _cmd_resolve(args: argparse.Namespace) -> int:
 
 
 def _cmd_costmap(args: argparse.Namespace) -> int:
-    from .costmaps import render_png
+    from .costmaps.render import render_image
+    from .outputs import IMAGE_SUFFIXES, check_new_file, encode_image, write_new_file
     from .world.topview import top_view
 
+    out = check_new_file(args.out, force=args.force, suffixes=IMAGE_SUFFIXES)  # before any work
     world, reasoner = _reasoner(args)
     with world:
         cm = reasoner.costmap(args.designator)
-        background = top_view(world, cm.grid)
-        render_png(cm, args.out, background=background)
-    print(f"wrote {args.out}")
+        image = render_image(cm, background=top_view(world, cm.grid))
+    write_new_file(out, encode_image(image, out.suffix), force=args.force)
+    print(f"wrote {printable(out)}")
     return EXIT_OK
 
 
@@ -112,18 +135,32 @@ def _cmd_table_setting(args: argparse.Namespace) -> int:
         cup_type=args.cup,
         stop_on_failure=args.stop_on_failure,
     )
+    output = None
+    if args.out:  # refuse a folder of someone else's files before any work
+        from .outputs import OutputFolder
+
+        output = OutputFolder(args.out, force=args.force)
     world = load_scene(args.scene) if args.scene else load_scene(kitchen_scene())
     with world:
         run = TableSetting(
             world,
             config,
-            progress=lambda line: print(line, file=sys.stderr, flush=True),
-            pictures_dir=args.out,
+            progress=lambda line: print(printable(line), file=sys.stderr, flush=True),
+            pictures_dir=output,
         )
-        report = run.run()
-        if args.out:
-            written = write_outputs(run, report, args.out)
-            print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
+        try:
+            report = run.run()
+            if output is not None:
+                written = write_outputs(run, report, output)
+                print(f"wrote {len(written)} files to {printable(args.out)}", file=sys.stderr)
+        except KeyboardInterrupt:
+            if output is None or not output.started:
+                raise _Interrupted("nothing written") from None
+            pictures = len(output.files) - ("report.json" in output.files)
+            raise _Interrupted(
+                f"{printable(output.path / 'report.json')} marks the run interrupted and lists "
+                f"the {pictures} picture(s) written"
+            ) from None
     if args.json:
         print(json.dumps(report.to_json(), indent=2))
     else:
@@ -136,18 +173,20 @@ def _print_summary(summary: dict[str, Any]) -> None:
     for s in summary["surfaces"]:
         cx, cy = s["center"]
         sx, sy = s["size"]
+        name = printable(s["name"])
         print(
-            f"  {s['name']:<28} centre ({cx:+.3f}, {cy:+.3f}) m  size {sx:.3f} x {sy:.3f} m  "
+            f"  {name:<28} centre ({cx:+.3f}, {cy:+.3f}) m  size {sx:.3f} x {sy:.3f} m  "
             f"yaw {s['yaw']:+.3f} rad  top z {s['top_z']:.3f} m"
         )
     print("objects:")
     for o in summary["objects"]:
         x, y, z = o["position"]
-        print(f"  {o['name']:<28} {o['type']:<10} ({x:+.3f}, {y:+.3f}, {z:+.3f}) m")
+        name, kind = printable(o["name"]), printable(o["type"])
+        print(f"  {name:<28} {kind:<10} ({x:+.3f}, {y:+.3f}, {z:+.3f}) m")
     robot = summary["robot"]
     if robot is not None:
         x, y, yaw = robot["base"]
-        print(f"robot: {robot['type']} base ({x:+.3f}, {y:+.3f}) m yaw {yaw:+.3f} rad")
+        print(f"robot: {printable(robot['type'])} base ({x:+.3f}, {y:+.3f}) m yaw {yaw:+.3f} rad")
 
 
 def _positive_int(text: str) -> int:
@@ -203,7 +242,10 @@ def build_parser() -> argparse.ArgumentParser:
             cmd.add_argument("--n", type=_positive_int, default=1, help="number of solutions")
             cmd.add_argument("--json", action="store_true", help="print the result as JSON")
         else:
-            cmd.add_argument("--out", required=True, help="PNG file to write")
+            cmd.add_argument(
+                "--out", required=True, help="picture to write: .png, .jpg or .jpeg (by extension)"
+            )
+            cmd.add_argument("--force", action="store_true", help="replace an existing file")
     ts = sub.add_parser(
         "table-setting",
         help="set a table for N in projection (the thesis scenario) and report every placement",
@@ -217,19 +259,39 @@ def build_parser() -> argparse.ArgumentParser:
     ts.add_argument("--counter", default="sink_area_surface", help="where tableware starts")
     ts.add_argument("--cup", choices=("cup", "mug"), default="cup", help="cups or mugs")
     ts.add_argument("--stop-on-failure", action="store_true", help="stop at the first failure")
-    ts.add_argument("--out", help="folder for report.json and the pictures")
+    ts.add_argument("--out", help="folder for report.json and the pictures (new or empty)")
+    ts.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder that holds files spatial-designators did not write",
+    )
     ts.add_argument("--json", action="store_true", help="print report.json on stdout")
     ts.set_defaults(handler=_cmd_table_setting)
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if getattr(args, "handler", None) is None:
-        parser.print_help()
-        return EXIT_OK
+def _interrupt_once() -> Callable[[], None]:
+    """Make the first Ctrl-C a KeyboardInterrupt and ignore later ones; return the undo.
+
+    A command that is stopping (writing an interrupted report, closing the world) is not
+    broken off half-way by a second Ctrl-C. Only in the main thread, and only when SIGINT has
+    Python's default handler.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is not signal.default_int_handler:
+        return lambda: None
+
+    def first_interrupt(signum: int, frame: Any) -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, first_interrupt)
+    return lambda: signal.signal(signal.SIGINT, previous)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return int(args.handler(args))
     except DesignatorResolutionError as e:
@@ -238,6 +300,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (SpatialDesignatorError, OSError) as e:
         print(f"spatial-designators: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    from .outputs import native_output_to_stderr
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "handler", None) is None:
+        parser.print_help()
+        return EXIT_OK
+    undo = _interrupt_once()
+    try:
+        try:
+            with native_output_to_stderr():
+                return _run(args)
+        except KeyboardInterrupt as e:
+            note = f"; {e}" if isinstance(e, _Interrupted) and str(e) else ""
+            print(f"spatial-designators: interrupted{note}", file=sys.stderr, flush=True)
+            return EXIT_INTERRUPTED
+    finally:
+        undo()
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -35,7 +35,9 @@ SCRIPT = f"""
 import json, sys
 sys.path.insert(0, {str(Path(__file__).parent)!r})
 from designator_gen import resolve_all
-print(json.dumps(resolve_all(*json.loads(sys.argv[1]))))
+from spatial_designators.outputs import native_output_to_stderr
+with native_output_to_stderr():  # pybullet's native warnings must not reach stdout
+    print(json.dumps(resolve_all(*json.loads(sys.argv[1]))))
 """
 
 

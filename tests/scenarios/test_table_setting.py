@@ -9,6 +9,7 @@ import pytest
 
 from spatial_designators import describe
 from spatial_designators.cli import main
+from spatial_designators.outputs import MANIFEST_NAME
 from spatial_designators.scenarios.table_setting import (
     TableSetting,
     TableSettingConfig,
@@ -141,6 +142,45 @@ def test_cli_writes_report_and_pictures(tmp_path, capsys):
     names = {p.name for p in out.iterdir()}
     assert {"report.json", "table_top_view.png", "table_3d.png"} <= names
     assert len([n for n in names if n.startswith("costmap_")]) == 8
+    assert data["interrupted"] is False
+    assert names == {MANIFEST_NAME, "report.json", *data["files"]}  # the report lists them all
+
+
+def test_cli_out_folder_holds_exactly_one_run(tmp_path, capsys):
+    """A 1-set run over a 2-set output removes the older run's pictures first."""
+    out = tmp_path / "out"
+    assert main(["table-setting", "--sets", "2", "--out", str(out)]) == 0
+    assert len([p for p in out.iterdir() if p.name.startswith("costmap_")]) == 8
+    assert main(["table-setting", "--sets", "1", "--out", str(out)]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["sets"] == 1
+    assert sorted(p.name for p in out.iterdir() if p.name.startswith("costmap_")) == [
+        "costmap_01_plate-1.png",
+        "costmap_02_cup-1.png",
+        "costmap_03_fork-1.png",
+        "costmap_04_knife-1.png",
+    ]
+    assert {p.name for p in out.iterdir()} == {MANIFEST_NAME, "report.json", *report["files"]}
+    manifest = json.loads((out / MANIFEST_NAME).read_text())
+    assert set(manifest["files"]) == {"report.json", *report["files"]}
+
+
+def test_cli_refuses_a_folder_of_someone_elses_files(tmp_path, capsys):
+    """Exit 2 with a message and the folder untouched; --force writes beside them."""
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "report.json").write_text("the user's own report")
+    (out / "notes.txt").write_text("notes")
+    assert main(["table-setting", "--sets", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "did not write" in err and "notes.txt, report.json" in err and "--force" in err
+    assert {p.name: p.read_text() for p in out.iterdir()} == {
+        "report.json": "the user's own report",
+        "notes.txt": "notes",
+    }
+    assert main(["table-setting", "--sets", "1", "--out", str(out), "--force"]) == 0
+    assert (out / "notes.txt").read_text() == "notes"
+    assert json.loads((out / "report.json").read_text())["sets"] == 1
 
 
 def test_cli_summary_and_failure_exit_code(tmp_path, capsys):
@@ -166,3 +206,29 @@ def test_bad_options_are_typed_errors():
         pytest.raises(UnknownNameError, match="kitchen_island_surface"),
     ):
         TableSetting(world, TableSettingConfig(table="dining")).run()
+
+
+def test_an_interrupted_run_writes_a_report_of_what_it_did(tmp_path):
+    """KeyboardInterrupt after 3 placements: report.json marked interrupted beside 3 pictures."""
+    out = tmp_path / "out"
+    lines: list[str] = []
+
+    def progress(line: str) -> None:
+        lines.append(line)
+        if len(lines) == 3:
+            raise KeyboardInterrupt
+
+    with load_scene(kitchen_scene()) as world:
+        run = TableSetting(world, TableSettingConfig(sets=2), progress=progress, pictures_dir=out)
+        with pytest.raises(KeyboardInterrupt):
+            run.run()
+    assert run.report is not None and run.report.interrupted and not run.report.success
+    data = json.loads((out / "report.json").read_text())
+    assert data["interrupted"] is True and data["success"] is False
+    assert [p["object"] for p in data["placements"]] == ["plate-1", "cup-1", "fork-1"]
+    assert data["files"] == [
+        "costmap_01_plate-1.png",
+        "costmap_02_cup-1.png",
+        "costmap_03_fork-1.png",
+    ]
+    assert {p.name for p in out.iterdir()} == {MANIFEST_NAME, "report.json", *data["files"]}

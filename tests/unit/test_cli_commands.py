@@ -9,6 +9,7 @@ import pytest
 from spatial_designators.cli import main
 
 FORK = "((left-of plate-1) (near plate-1) (for fork-1) (on kitchen_island_surface))"
+PNG = b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.fixture
@@ -92,6 +93,50 @@ def test_costmap_picture(scene, tmp_path, capsys):
     assert main(["costmap", scene, FORK, "--out", str(out)]) == 0
     data = out.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 1000
+
+
+def test_costmap_format_follows_the_extension(scene, tmp_path, capsys):
+    """.jpg and .jpeg get JPEG bytes, .PNG PNG bytes; missing parent folders are created."""
+    for name, magic in (("a.jpg", b"\xff\xd8\xff"), ("b.JPEG", b"\xff\xd8\xff"), ("c.PNG", PNG)):
+        out = tmp_path / "new" / "folder" / name
+        assert main(["costmap", scene, FORK, "--out", str(out)]) == 0
+        assert out.read_bytes().startswith(magic)
+        assert capsys.readouterr().out == f"wrote {out}\n"
+
+
+@pytest.mark.parametrize("name", ["x.bmp", "x", "x.png.txt"])
+def test_costmap_refuses_other_extensions(scene, tmp_path, capsys, name):
+    out = tmp_path / name
+    assert main(["costmap", scene, FORK, "--out", str(out)]) == 2
+    assert "known: .png, .jpg, .jpeg" in capsys.readouterr().err
+    assert [p.name for p in tmp_path.iterdir()] == ["scene.json"]
+
+
+def test_costmap_refuses_an_existing_file_unless_forced(scene, tmp_path, capsys):
+    out = tmp_path / "mine.png"
+    out.write_bytes(b"the user's own picture")
+    assert main(["costmap", scene, FORK, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "already exists" in err and "--force" in err
+    assert out.read_bytes() == b"the user's own picture"
+    assert main(["costmap", scene, FORK, "--out", str(out), "--force"]) == 0
+    assert out.read_bytes().startswith(PNG)
+    assert main(["costmap", scene, FORK, "--out", str(tmp_path), "--force"]) == 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.png", "scene.json"]
+
+
+def test_inspect_escapes_control_characters_in_names(tmp_path, capsys):
+    """Text output shows escapes, not raw terminal controls; JSON keeps the exact name."""
+    name = "plate\x1b[31m-1\n"
+    path = tmp_path / "scene.json"
+    objects = [{"name": name, "type": "plate", "position": [-1.0, 1.5]}]
+    path.write_text(json.dumps({"environment": "kitchen", "objects": objects}))
+    assert main(["inspect", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "plate\\x1b[31m-1\\n" in out
+    assert all(c.isprintable() for line in out.splitlines() for c in line)
+    assert main(["inspect", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["objects"][0]["name"] == name
 
 
 def test_costmap_of_a_contradiction_exits_3(scene, tmp_path, capsys):

@@ -1,4 +1,4 @@
-"""PNG heat maps of costmaps (opencv, imported lazily)."""
+"""Heat-map pictures of costmaps (opencv, imported lazily): arrays, PNG bytes, image files."""
 
 from __future__ import annotations
 
@@ -25,15 +25,14 @@ def _cv2() -> Any:
     return cv2
 
 
-def render_png(
+def render_image(
     costmap: LocationCostmap,
-    path: str | Path | None = None,
     *,
     background: np.ndarray | None = None,
     scale: float | None = None,
     alpha: float = 0.6,
-) -> bytes:
-    """Draw the costmap's normalised values as a heat map and return the PNG bytes.
+) -> np.ndarray:
+    """Draw the costmap's normalised values as a heat map: an ``(H, W, 3)`` uint8 BGR image.
 
     The picture has +x to the right and +y up (row 0 of the matrix, the minimum y, is the
     bottom row). Colours: opencv's INFERNO map of ``value / max_value``; zero cells are
@@ -41,15 +40,11 @@ def render_png(
 
     Args:
         costmap: The costmap (its matrix is computed if needed).
-        path: If given, the PNG is also written there.
         background: Optional ``(H, W, 3)`` uint8 BGR image covering the costmap's grid extent
             (a top view, +y up like the output); resized to the output size.
         scale: Pixels per cell (> 0); by default chosen so the longer side is about 512 px
             (at least 1 pixel per cell).
         alpha: Opacity of the heat over the background on non-zero cells, in [0, 1].
-
-    Returns:
-        The PNG file contents.
     """
     cv2 = _cv2()
     m = costmap.matrix
@@ -84,10 +79,38 @@ def render_png(
     else:
         img = heat
         img[~live] = 0
-    ok, buf = cv2.imencode(".png", img)
-    if not ok:  # pragma: no cover - opencv failure
-        raise InvalidInputError("opencv could not encode the PNG")
-    data = buf.tobytes()
+    return img
+
+
+def render_png(
+    costmap: LocationCostmap,
+    path: str | Path | None = None,
+    *,
+    background: np.ndarray | None = None,
+    scale: float | None = None,
+    alpha: float = 0.6,
+) -> bytes:
+    """Draw the costmap as :func:`render_image` does and return the PNG bytes.
+
+    Args:
+        costmap: The costmap (its matrix is computed if needed).
+        path: If given, the picture is also written there (atomically, replacing a file
+            there), in the format of its extension: ``.png``, ``.jpg`` or ``.jpeg``.
+        background: See :func:`render_image`.
+        scale: See :func:`render_image`.
+        alpha: See :func:`render_image`.
+
+    Returns:
+        The PNG file contents.
+
+    Raises:
+        InvalidInputError: bad arguments, or ``path`` has another extension.
+    """
+    from ..outputs import encode_image, image_suffix, write_atomic
+
+    suffix = None if path is None else image_suffix(Path(path).suffix)
+    img = render_image(costmap, background=background, scale=scale, alpha=alpha)
+    data = encode_image(img, ".png")
     if path is not None:
-        Path(path).write_bytes(data)
+        write_atomic(path, data if suffix == ".png" else encode_image(img, str(suffix)))
     return data

@@ -1,7 +1,9 @@
 """Pictures of a scenario: costmaps over the table (thesis Figure 10.11), top views, 3D views.
 
-All pictures are PNG files written with opencv; +x points right and +y up in the top-down ones.
-The 3D view uses pybullet's CPU renderer (TinyRenderer), so it needs no display or GPU.
+Each picture is an image (``*_image``: an ``(H, W, 3)`` uint8 BGR array) or a file written
+atomically in the format of its extension (``*_picture``, :func:`render_3d`: ``.png``,
+``.jpg``); +x points right and +y up in the top-down ones. The 3D view uses pybullet's CPU
+renderer (TinyRenderer), so it needs no display or GPU.
 """
 
 from __future__ import annotations
@@ -44,13 +46,13 @@ def _crop(grid: Grid, bounds: Bounds | None) -> tuple[int, int, int, int]:
 
 
 def _write(path: str | Path, image: np.ndarray) -> Path:
-    import cv2
+    """Write ``image`` atomically in the format of the extension, creating the folder."""
+    from ..outputs import encode_image, write_atomic
 
     path = Path(path)
+    data = encode_image(image, path.suffix)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if not cv2.imwrite(str(path), image):
-        raise OSError(f"could not write {path}")
-    return path
+    return write_atomic(path, data)
 
 
 def _caption(image: np.ndarray, text: str) -> np.ndarray:
@@ -82,15 +84,29 @@ def costmap_picture(
     scale: int = 3,
     caption: str = "",
 ) -> Path:
-    """Draw a costmap's values (INFERNO colours) over the scene's top view; write a PNG.
+    """Write :func:`costmap_image` to ``path`` (``.png`` or ``.jpg``); return the path."""
+    return _write(path, costmap_image(costmap, world, bounds=bounds, scale=scale, caption=caption))
+
+
+def costmap_image(
+    costmap: LocationCostmap,
+    world: World,
+    *,
+    bounds: Bounds | None = None,
+    scale: int = 3,
+    caption: str = "",
+) -> np.ndarray:
+    """Draw a costmap's values (INFERNO colours) over the scene's top view.
 
     Args:
         costmap: The (merged) costmap; its matrix is computed if needed.
         world: The scene drawn underneath.
-        path: The PNG file.
         bounds: World rectangle to show, m (default: the whole grid).
         scale: Pixels per costmap cell.
         caption: Text above the picture (e.g. the designator).
+
+    Returns:
+        An ``(H, W, 3)`` uint8 BGR image, +y up.
     """
     import cv2
 
@@ -108,13 +124,20 @@ def costmap_picture(
     image = cv2.resize(
         image, (image.shape[1] * scale, image.shape[0] * scale), interpolation=cv2.INTER_NEAREST
     )
-    return _write(path, _caption(image, caption))
+    return _caption(image, caption)
 
 
 def top_view_picture(
     world: World, path: str | Path, grid: Grid, *, bounds: Bounds | None = None, scale: int = 3
 ) -> Path:
-    """Write the schematic top view of ``world`` (over ``grid``, cropped to ``bounds``)."""
+    """Write :func:`top_view_image` to ``path`` (``.png`` or ``.jpg``); return the path."""
+    return _write(path, top_view_image(world, grid, bounds=bounds, scale=scale))
+
+
+def top_view_image(
+    world: World, grid: Grid, *, bounds: Bounds | None = None, scale: int = 3
+) -> np.ndarray:
+    """The schematic top view of ``world`` over ``grid``, cropped to ``bounds`` (m), +y up."""
     import cv2
 
     r0, r1, c0, c1 = _crop(grid, bounds)
@@ -123,7 +146,7 @@ def top_view_picture(
     image = cv2.resize(
         image, (image.shape[1] * scale, image.shape[0] * scale), interpolation=cv2.INTER_NEAREST
     )
-    return _write(path, image)
+    return image
 
 
 def render_3d(
@@ -136,11 +159,31 @@ def render_3d(
     pitch_deg: float = -45.0,
     size_px: tuple[int, int] = (640, 480),
 ) -> Path:
-    """Render the scene with pybullet's CPU renderer and write a PNG.
+    """Write :func:`render_3d_image` to ``path`` (``.png`` or ``.jpg``); return the path."""
+    image = render_3d_image(
+        world,
+        target_in_world=target_in_world,
+        distance_m=distance_m,
+        yaw_deg=yaw_deg,
+        pitch_deg=pitch_deg,
+        size_px=size_px,
+    )
+    return _write(path, image)
+
+
+def render_3d_image(
+    world: World,
+    *,
+    target_in_world: Sequence[float],
+    distance_m: float = 2.2,
+    yaw_deg: float = 90.0,
+    pitch_deg: float = -45.0,
+    size_px: tuple[int, int] = (640, 480),
+) -> np.ndarray:
+    """Render the scene with pybullet's CPU renderer: an ``(H, W, 3)`` uint8 BGR image.
 
     Args:
         world: The scene (it must have been built with visual shapes, the default).
-        path: The PNG file.
         target_in_world: The point the camera looks at, m.
         distance_m: Camera distance from the target, m.
         yaw_deg: Camera yaw about world z, degrees (pybullet's convention).
@@ -168,4 +211,4 @@ def render_3d(
         physicsClientId=cid,
     )
     rgb = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
-    return _write(path, cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+    return cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)

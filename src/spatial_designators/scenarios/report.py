@@ -8,9 +8,13 @@
                      "support": "...", "base": [x, y, yaw] | null, "arm": "right" | null,
                      "candidates": int, "rejections": {...}, "ms": float,
                      "resolution_ms": float, "displacement_m": float, "stable": bool}],
-     "failures": [{"object", "type", "designator", "stage", "message"}]}
+     "failures": [{"object", "type", "designator", "stage", "message"}],
+     "interrupted": bool, "files": ["costmap_01_plate-1.png", ...]}
 
-``success`` is true when every object of every set was placed and is stable.
+``success`` is true when every object of every set was placed and is stable (never for an
+interrupted run). ``interrupted`` is true when the run was stopped (Ctrl-C) before its end: the
+report then holds what was done until then. ``files`` lists the pictures written beside
+report.json (names in its folder, in the order written; empty without an output folder).
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from ..reasoner import Placement
-    from .table_setting import TableSettingConfig
+    from .items import TableSettingConfig
 
 
 @dataclass(frozen=True)
@@ -106,6 +110,8 @@ class TableSettingReport:
         placements: The laid objects, in order.
         failures: What could not be set up or laid, with diagnostics.
         seconds: Wall time of the whole run, s.
+        interrupted: The run was stopped (KeyboardInterrupt) before its end.
+        files: The pictures written beside report.json (names in its folder).
     """
 
     config: TableSettingConfig
@@ -113,12 +119,15 @@ class TableSettingReport:
     placements: list[PlacementRecord] = field(default_factory=list)
     failures: list[Failure] = field(default_factory=list)
     seconds: float = 0.0
+    interrupted: bool = False
+    files: list[str] = field(default_factory=list)
 
     @property
     def success(self) -> bool:
         """Every object of every set placed and stable, nothing failed."""
         return (
-            not self.failures
+            not self.interrupted
+            and not self.failures
             and len(self.placements) == self.expected
             and all(p.stable for p in self.placements)
         )
@@ -139,13 +148,15 @@ class TableSettingReport:
             "seed": self.config.seed,
             "placements": [p.to_json() for p in self.placements],
             "failures": [f.to_json() for f in self.failures],
+            "interrupted": self.interrupted,
+            "files": list(self.files),
         }
 
     def write_json(self, path: str | Path) -> Path:
-        """Write report.json; return the path."""
-        path = Path(path)
-        path.write_text(json.dumps(self.to_json(), indent=2) + "\n")
-        return path
+        """Write report.json (atomically: the old file or the new one, never a part); return it."""
+        from ..outputs import write_atomic
+
+        return write_atomic(path, (json.dumps(self.to_json(), indent=2) + "\n").encode("utf-8"))
 
     def summary(self) -> str:
         """A plain-text table: object, designator, pose, candidates, milliseconds."""
@@ -158,7 +169,7 @@ class TableSettingReport:
             lines.append(f"{p.object:10} {pose:36} {p.candidates:5} {p.ms:7.1f}  {p.designator}")
         for f in self.failures:
             lines.append(f"{f.object:10} FAILED ({f.stage}): {f.message}")
-        state = "succeeded" if self.success else "FAILED"
+        state = "INTERRUPTED" if self.interrupted else "succeeded" if self.success else "FAILED"
         lines.append(
             f"table setting {state}: {len(self.placements)}/{self.expected} placed in "
             f"{self.seconds:.2f} s ({self.resolution_s:.2f} s resolving designators)"

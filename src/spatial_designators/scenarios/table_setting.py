@@ -18,118 +18,37 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any
 
 from ..designators import LocationDesignator
-from ..errors import DesignatorResolutionError, InvalidInputError, SpatialDesignatorError
+from ..errors import DesignatorResolutionError, SpatialDesignatorError
 from ..pose import Pose
 from ..reasoner import Placement, SpatialReasoner
 from ..world.stability import STABLE_DISPLACEMENT_M, StabilityChecker
+from .items import COUNTER as COUNTER
+from .items import TABLE as TABLE
+from .items import SamplerChoice as SamplerChoice
+from .items import TableItem as TableItem
+from .items import TableSettingConfig as TableSettingConfig
+from .items import cutlery_items as cutlery_items
+from .items import put_down_designator as put_down_designator
+from .items import set_items as set_items
 from .report import Failure, PlacementRecord, TableSettingReport
+from .run_outputs import output_folder, picture_name, write_interrupted
+from .run_outputs import write_outputs as write_outputs
 
 if TYPE_CHECKING:
+    from ..outputs import OutputFolder
     from ..world import World
 
-SamplerChoice = Literal["auto", "random", "priority"]
 Progress = Callable[[str], None]
 
-TABLE = "kitchen_island_surface"
-COUNTER = "sink_area_surface"
 #: Where the PR2 starts in the built-in kitchen: between the island and the sink, facing it.
 DEFAULT_ROBOT_BASE = (0.45, 0.6, 0.0)
 CLUTTER_TYPES = ("cereal", "bottle")
-
-
-@dataclass(frozen=True)
-class TableSettingConfig:
-    """Options of a table-setting run.
-
-    Attributes:
-        sets: Place settings to lay (1 to 8): each a plate, a cup (or mug), a fork, a knife.
-        seed: Seed of every random choice.
-        sampler: ``auto`` (the library's rule), ``random`` or ``priority`` for every designator.
-        clutter: Non-tableware objects (cereal boxes, bottles) put on the table first.
-        table: The surface to set.
-        counter: The surface the tableware starts on.
-        cup_type: ``"cup"`` or ``"mug"``.
-        stop_on_failure: Stop at the first failed placement instead of going on.
-        stability_duration_s: Simulated time of each stability check, s.
-    """
-
-    sets: int = 4
-    seed: int = 0
-    sampler: SamplerChoice = "auto"
-    clutter: int = 0
-    table: str = TABLE
-    counter: str = COUNTER
-    cup_type: Literal["cup", "mug"] = "cup"
-    stop_on_failure: bool = False
-    stability_duration_s: float = 0.1
-
-    def __post_init__(self) -> None:
-        if isinstance(self.sets, bool) or not isinstance(self.sets, int) or not 1 <= self.sets <= 8:
-            raise InvalidInputError(f"sets must be a whole number from 1 to 8, got {self.sets!r}")
-        if (
-            isinstance(self.clutter, bool)
-            or not isinstance(self.clutter, int)
-            or not 0 <= self.clutter <= 50
-        ):
-            raise InvalidInputError(
-                f"clutter must be a whole number from 0 to 50, got {self.clutter!r}"
-            )
-        if self.sampler not in ("auto", "random", "priority"):
-            raise InvalidInputError(
-                f"sampler must be auto, random or priority, got {self.sampler!r}"
-            )
-        if self.cup_type not in ("cup", "mug"):
-            raise InvalidInputError(f"cup_type must be cup or mug, got {self.cup_type!r}")
-
-
-@dataclass
-class _Item:
-    name: str
-    type: str
-    designator: str
-    plate: str | None = None
-
-
-def put_down_designator(item_type: str, name: str, k: int, sets: int, table: str) -> str:
-    """The thesis's put-down designator of object ``name`` of set ``k``."""
-    plate = f"plate-{k}"
-    if item_type == "plate":
-        return f"((on {table}) (context table-setting) (object-count {sets}) (for {name}))"
-    if item_type in ("cup", "mug"):
-        return f"((right-of {plate}) (behind {plate}) (near {plate}) (for {name}) (on {table}))"
-    if item_type == "fork":
-        return f"((left-of {plate}) (near {plate}) (for {name}) (on {table}))"
-    if item_type == "knife":
-        return f"((right-of {plate}) (near {plate}) (for {name}) (on {table}))"
-    raise InvalidInputError(f"no put-down designator for type '{item_type}'")
-
-
-def cutlery_items(config: TableSettingConfig, forks: int = 3, knives: int = 3) -> list[_Item]:
-    """One plate with several forks and knives around it (thesis Figure 11.1)."""
-    items = [_Item("plate-1", "plate", put_down_designator("plate", "plate-1", 1, 1, config.table))]
-    for kind, count in (("fork", forks), ("knife", knives)):
-        for i in range(1, count + 1):
-            name = f"{kind}-{i}"
-            items.append(
-                _Item(name, kind, put_down_designator(kind, name, 1, 1, config.table), "plate-1")
-            )
-    return items
-
-
-def set_items(config: TableSettingConfig) -> list[_Item]:
-    """The objects of ``config.sets`` place settings, in the order they are laid."""
-    items = []
-    for k in range(1, config.sets + 1):
-        for item_type in ("plate", config.cup_type, "fork", "knife"):
-            name = f"{item_type}-{k}"
-            d = put_down_designator(item_type, name, k, config.sets, config.table)
-            items.append(_Item(name, item_type, d, None if item_type == "plate" else f"plate-{k}"))
-    return items
+LAY_OUT_TRIES = 10
+"""Spots tried per object at setup before it counts as blocking every waiting plate."""
 
 
 class TableSetting:
@@ -143,7 +62,17 @@ class TableSetting:
         items: The objects to lay (default: :func:`set_items`, ``config.sets`` place settings;
             :func:`cutlery_items` gives the forks-and-knives variant).
         pictures_dir: If given, the costmap of every stage is drawn there as it is resolved
-            (``costmap_NN_<object>.png``, like thesis Figure 10.11); not counted in the timings.
+            (``costmap_NN_<object>.png``, like thesis Figure 10.11, each file atomic); not
+            counted in the timings. An :class:`~spatial_designators.outputs.OutputFolder`
+            refuses a folder holding files the library did not write (unless ``force``); a
+            plain path is opened with ``force`` (see :func:`.run_outputs.output_folder`).
+            :func:`write_outputs` adds the final views and report.json. On KeyboardInterrupt
+            after the first picture, report.json is written marked interrupted.
+
+    Attributes:
+        output: The output folder, or None.
+        pictures: The stage pictures written, in order.
+        report: The report of the current (or last) :meth:`run`, complete or not.
     """
 
     def __init__(
@@ -152,12 +81,14 @@ class TableSetting:
         config: TableSettingConfig | None = None,
         *,
         progress: Progress | None = None,
-        pictures_dir: str | Path | None = None,
-        items: list[_Item] | None = None,
+        pictures_dir: str | Path | OutputFolder | None = None,
+        items: list[TableItem] | None = None,
     ) -> None:
         self.items = items if items is not None else set_items(config or TableSettingConfig())
-        self.pictures_dir = None if pictures_dir is None else Path(pictures_dir)
+        self.output = output_folder(pictures_dir)
+        self.pictures_dir = None if self.output is None else self.output.path
         self.pictures: list[Path] = []
+        self.report: TableSettingReport | None = None
         self.world = world
         self.config = config or TableSettingConfig()
         self.reasoner = SpatialReasoner(world, seed=self.config.seed)
@@ -193,19 +124,53 @@ class TableSetting:
             if name in self.world.object_names:
                 continue
             d = f"((on {surface}) (for {name}) (sampler random))"
+            tries = [d]
             if robot_picks:
                 # the robot must be able to pick it up: plates (grasped at the near rim) on the
-                # far half of the counter, the small things on the half facing the robot
+                # far half of the counter, the small things on the half facing the robot; when
+                # that half is full, anywhere on the counter the robot reaches
                 near, far = self._sides_facing_robot(surface)
                 half = far if item_type == "plate" else near
-                d = d[:-1] + f" (side {half}) (reachable-by pr2))"
-            try:
-                pose = self.reasoner.resolve(d).solutions[0].pose_in_world
-            except DesignatorResolutionError as e:
-                failures.append(Failure(name, item_type, d, "setup", str(e)))
-                continue
-            self.world.add_object(name, item_type, pose)
+                tries = [d[:-1] + f" (side {half}) (reachable-by pr2))"]
+                tries.append(d[:-1] + " (reachable-by pr2))")
+            for k, description in enumerate(tries):
+                try:
+                    self._lay_one(name, item_type, description, check_plates=robot_picks)
+                    break
+                except DesignatorResolutionError as e:
+                    if k == len(tries) - 1:
+                        failures.append(Failure(name, item_type, tries[0], "setup", str(e)))
         return failures
+
+    def _lay_one(self, name: str, item_type: str, d: str, *, check_plates: bool) -> None:
+        """Add ``name`` at the first solution of ``d`` that blocks no waiting plate's grasp.
+
+        With ``check_plates`` a spot is taken only if every plate already laid stays reachable
+        (a cup dropped just in front of a plate's rim would make that plate unpickable);
+        at most :data:`LAY_OUT_TRIES` solutions of the chain are tried.
+
+        Raises:
+            DesignatorResolutionError: no spot, or every spot tried blocks a plate.
+        """
+        current = self.reasoner.location(d)
+        for _ in range(LAY_OUT_TRIES):
+            pose = self.reasoner.resolve(current).solutions[0].pose_in_world
+            self.world.add_object(name, item_type, pose)
+            if not check_plates or item_type == "plate":
+                return
+            plates = [
+                n
+                for n in self.world.object_names
+                if n != name and self.world.object_type(n) == "plate"
+            ]
+            if all(self._reachable(p, self.world.object_pose(p)) for p in plates):
+                return
+            self.world.remove_object(name)  # it would block a plate's grasp
+            nxt = current.next_solution()
+            if nxt is None:
+                break
+            current = nxt
+        raise DesignatorResolutionError(d, LAY_OUT_TRIES, {}, "every spot tried blocks a plate")
 
     def _row_of_plates(self, names: list[str], surface_name: str) -> None:
         """Plates side by side in rows along the long axis of the counter.
@@ -299,7 +264,7 @@ class TableSetting:
         if self._tucked is not None:
             self.world.set_joint_positions(self._tucked)
 
-    def _pick(self, item: _Item) -> tuple[int, dict[str, int], float]:
+    def _pick(self, item: TableItem) -> tuple[int, dict[str, int], float]:
         """Find, reach and grasp the object; return (candidates, rejections, resolution s)."""
         start = time.perf_counter()
         found = self.reasoner.resolver.object(
@@ -323,7 +288,7 @@ class TableSetting:
         self.world.attach(found, self.reasoner.robot.kinematics.tool_frame_name(reach.arm))
         return candidates, rejections, seconds
 
-    def place(self, item: _Item, checker: StabilityChecker) -> PlacementRecord:
+    def place(self, item: TableItem, checker: StabilityChecker) -> PlacementRecord:
         """Lay one object; raises SpatialDesignatorError (with diagnostics) on failure."""
         start = time.perf_counter()
         robot = self.world.robot is not None
@@ -373,25 +338,37 @@ class TableSetting:
 
     def _draw_stage(self, name: str, description: str) -> float:
         """Draw the stage's costmap over the current scene; return the seconds it took."""
-        if self.pictures_dir is None:
+        if self.output is None:
             return 0.0
-        from .pictures import costmap_picture, surface_bounds
+        from .pictures import costmap_image, surface_bounds
 
         start = time.perf_counter()
         bounds = surface_bounds(self.world.surface(self.config.table))
-        path = self.pictures_dir / f"costmap_{len(self.stages):02d}_{name}.png"
         cm = self.reasoner.costmap(description)
-        self.pictures.append(
-            costmap_picture(cm, self.world, path, bounds=bounds, caption=description)
-        )
+        image = costmap_image(cm, self.world, bounds=bounds, caption=description)
+        self.pictures.append(self.output.write_image(picture_name(len(self.stages), name), image))
         return time.perf_counter() - start
 
     # --- the run -----------------------------------------------------------------------------
 
     def run(self) -> TableSettingReport:
-        """Prepare, lay every set, and return the report."""
+        """Prepare, lay every set, and return the report.
+
+        On KeyboardInterrupt the report so far (:attr:`report`) is marked interrupted, written
+        to the output folder if it holds pictures of this run, and the interrupt goes on.
+        """
         start = time.perf_counter()
-        report = TableSettingReport(config=self.config, expected=len(self.items))
+        report = self.report = TableSettingReport(config=self.config, expected=len(self.items))
+        try:
+            self._run(report)
+        except KeyboardInterrupt:
+            report.seconds = time.perf_counter() - start
+            write_interrupted(self.output, report)
+            raise
+        report.seconds = time.perf_counter() - start
+        return report
+
+    def _run(self, report: TableSettingReport) -> None:
         report.failures.extend(self.prepare())
         items = self.items
         with StabilityChecker(self.world) as checker:
@@ -422,8 +399,6 @@ class TableSetting:
                     f"{record.candidates:3} candidates {record.ms:6.1f} ms"
                     + ("" if record.stable else "  UNSTABLE")
                 )
-        report.seconds = time.perf_counter() - start
-        return report
 
 
 def run_table_setting(
@@ -441,22 +416,3 @@ def kitchen_scene(
     if robot_base is not None:
         scene["robot"] = {"type": "pr2", "base": list(robot_base)}
     return scene
-
-
-def write_outputs(
-    table_setting: TableSetting, report: TableSettingReport, out_dir: str | Path
-) -> list[Path]:
-    """Write report.json, the final top view and a 3D view (stage costmaps: ``pictures_dir``)."""
-    from .pictures import render_3d, surface_bounds, top_view_picture
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    written = [report.write_json(out / "report.json"), *table_setting.pictures]
-    world = table_setting.world
-    table = world.surface(table_setting.config.table)
-    bounds = surface_bounds(table)
-    grid = table_setting.reasoner.costmap(f"((on {table.name}))").grid
-    written.append(top_view_picture(world, out / "table_top_view.png", grid, bounds=bounds))
-    x, y = table.center_xy_in_world
-    written.append(render_3d(world, out / "table_3d.png", target_in_world=(x, y, table.top_z_m)))
-    return written

@@ -1,20 +1,15 @@
-"""pybullet plumbing: clients, URDF loading with the native chatter captured, base frames.
+"""pybullet plumbing: clients, URDF loading, base frames.
 
-pybullet's URDF importer prints warnings to the process's standard output from C (which would
-corrupt a ``--json`` output), so loads run with file descriptor 1 redirected to a temporary file
-whose text is logged at DEBUG level.
+pybullet's importers print warnings from C to the process's file descriptor 1 (standard
+output). The library leaves them there, as pybullet prints them: redirecting descriptor 1 is a
+change to the whole process and would swallow what other threads print meanwhile. The command
+line keeps them off its stdout by pointing descriptor 1 at stderr while a command runs (see
+:mod:`spatial_designators.cli`); a program that needs a clean stdout can do the same.
 """
 
 from __future__ import annotations
 
 import contextlib
-import ctypes
-import logging
-import os
-import sys
-import tempfile
-import threading
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,14 +17,8 @@ import pybullet
 
 from ..errors import ModelLoadError
 
-logger = logging.getLogger(__name__)
-
 Position = tuple[float, float, float]
 Orientation = tuple[float, float, float, float]
-
-# File descriptor 1 is one per process: worlds loading in several threads take turns, or a
-# thread would save another's redirection as "the" stdout and never restore the real one.
-_NATIVE_OUTPUT_LOCK = threading.Lock()
 
 
 class Client:
@@ -50,35 +39,6 @@ class Client:
                 pybullet.disconnect(physicsClientId=self.id)
 
 
-@contextlib.contextmanager
-def captured_native_output(what: str) -> Iterator[None]:
-    """Redirect file descriptor 1 while pybullet loads ``what``; log what it printed.
-
-    Thread-safe: concurrent loads take turns (they share the process's descriptor 1).
-    """
-    with _NATIVE_OUTPUT_LOCK:
-        try:
-            sys.stdout.flush()
-            saved = os.dup(1)
-        except (OSError, ValueError, AttributeError):
-            yield
-            return
-        libc = ctypes.CDLL(None)
-        with tempfile.TemporaryFile() as sink:
-            libc.fflush(None)
-            os.dup2(sink.fileno(), 1)
-            try:
-                yield
-            finally:
-                libc.fflush(None)
-                os.dup2(saved, 1)
-                os.close(saved)
-                sink.seek(0)
-                text = sink.read().decode("utf-8", errors="replace").strip()
-                if text:
-                    logger.debug("pybullet while loading %s: %s", what, text)
-
-
 def load_urdf_file(
     client: int, path: Path, *, fixed_base: bool, visual_shapes: bool, what: str
 ) -> int:
@@ -91,10 +51,9 @@ def load_urdf_file(
     if not visual_shapes:
         flags |= pybullet.URDF_IGNORE_VISUAL_SHAPES
     try:
-        with captured_native_output(what):
-            return pybullet.loadURDF(
-                str(path), useFixedBase=fixed_base, flags=flags, physicsClientId=client
-            )
+        return pybullet.loadURDF(
+            str(path), useFixedBase=fixed_base, flags=flags, physicsClientId=client
+        )
     except pybullet.error as e:
         raise ModelLoadError(f"pybullet cannot load {what} from '{path}': {e}") from e
 
