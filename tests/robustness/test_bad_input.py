@@ -373,7 +373,8 @@ def test_unresolvable_package_names_the_folder(tmp_path):
     assert info.value.field == "environment"
 
 
-def test_object_type_with_a_bad_urdf_names_the_object(tmp_path):
+def test_object_type_with_a_bad_urdf_names_the_type(tmp_path):
+    """A broken model is reported where it is declared, even before an object uses it."""
     (tmp_path / "t.urdf").write_text("<robot name='t'><link name='base'>")
     scene = {
         **K,
@@ -382,11 +383,12 @@ def test_object_type_with_a_bad_urdf_names_the_object(tmp_path):
     }
     with pytest.raises(SceneFileError, match=r"t\.urdf.*does not parse") as info:
         load_scene(scene, base_dir=tmp_path)
-    assert info.value.field == "objects[0].type"
+    assert info.value.field == "object_types.t"
 
 
 def test_an_absurdly_large_surface_is_refused(tmp_path):
-    path = _urdf(tmp_path, "huge.urdf", "<box size='1e300 1 0.02'/>", "<origin xyz='0 0 0.5'/>")
+    """A 1 km table loads (the model limit) but its costmap would exceed the cell limit."""
+    path = _urdf(tmp_path, "huge.urdf", "<box size='1000 1000 0.02'/>", "<origin xyz='0 0 0.5'/>")
     with load_scene({"environment": path}) as world:
         with pytest.raises(InvalidInputError, match=r"exceeds the limit of [\d,]+ cells"):
             SpatialReasoner(world).resolve("((on a_surface) (for fork-1))")

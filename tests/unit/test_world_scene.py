@@ -160,3 +160,79 @@ def test_environment_urdf_errors_are_scene_errors(tmp_path):
     with pytest.raises(SceneFileError) as e:
         load_scene({"environment": "env.urdf"}, base_dir=tmp_path)
     assert e.value.field == "environment" and "nowhere" in str(e.value)
+
+
+# --- overlapping objects ---------------------------------------------------------------------
+
+
+def _plates(*ys: float, **extra):
+    objects = [
+        {"name": f"plate-{i + 1}", "type": "plate", "position": [-1.0, y]} for i, y in enumerate(ys)
+    ]
+    return {"environment": "kitchen", "objects": objects, **extra}
+
+
+def _depth(message: str) -> float:
+    return float(message.split(" by ")[1].split(" m ")[0])
+
+
+def test_overlapping_objects_are_refused_naming_both_and_the_depth():
+    """Two plates 5 cm apart (0.26 m wide) overlap; the depth is pybullet's penetration."""
+    with pytest.raises(SceneFileError) as e:
+        load_scene(_plates(1.5, 1.55), visual_shapes=False)
+    message = str(e.value)
+    assert e.value.field == "objects[1]"
+    assert "'plate-2' overlaps 'plate-1' (objects[0])" in message
+    assert _depth(message) == pytest.approx(0.02, abs=2e-3)  # out through the 2 cm height
+    assert '"allow_overlaps": true' in message
+
+
+def test_allow_overlaps_loads_them_as_given():
+    with load_scene(_plates(1.5, 1.55, allow_overlaps=True), visual_shapes=False) as world:
+        assert world.object_names == ("plate-1", "plate-2")
+        assert world.contacts("plate-2").collides("object")
+
+
+@pytest.mark.parametrize(
+    ("gap_m", "refused"),
+    [(0.0, False), (-0.001, False), (0.01, False), (-0.005, True)],
+)
+def test_touching_is_not_overlapping(gap_m, refused):
+    """Side by side within the 2 mm tolerance is touching; 5 mm into each other is not."""
+    scene = _plates(1.5, 1.5 + 0.26 + gap_m)
+    if refused:
+        with pytest.raises(SceneFileError) as e:
+            load_scene(scene, visual_shapes=False)
+        assert _depth(str(e.value)) == pytest.approx(-gap_m, abs=1.5e-3)
+    else:
+        load_scene(scene, visual_shapes=False).close()
+
+
+def test_an_object_resting_on_another_is_not_an_overlap():
+    """A cup put on a plate ([x, y, z]: plate top 0.881 m, cup frame at its centre) touches it."""
+    scene = _plates(1.5)
+    scene["objects"].append({"name": "cup-1", "type": "cup", "position": [-1.0, 1.5, 0.931]})
+    with load_scene(scene, visual_shapes=False) as world:
+        assert world.object_names == ("plate-1", "cup-1")
+    scene["objects"][1]["position"] = [-1.0, 1.5]  # rests on the counter, inside the plate
+    with pytest.raises(SceneFileError, match=r"'cup-1' overlaps 'plate-1'") as e:
+        load_scene(scene, visual_shapes=False)
+    assert e.value.field == "objects[1]"
+
+
+def test_the_cli_refuses_an_overlapping_scene(tmp_path, capsys):
+    from spatial_designators.cli import main
+
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(_plates(1.5, 1.55)))
+    assert main(["inspect", str(path)]) == 2
+    assert "objects[1]: 'plate-2' overlaps 'plate-1'" in capsys.readouterr().err
+
+
+def test_declared_types_are_read_when_declared(tmp_path):
+    """A broken model is reported at its declaration, even when no object uses it."""
+    (tmp_path / "t.urdf").write_text("<robot name='t'><link name='base'>")
+    scene = {"environment": "kitchen", "object_types": {"t": {"urdf": "t.urdf"}}}
+    with pytest.raises(SceneFileError, match=r"t\.urdf.*does not parse") as e:
+        load_scene(scene, base_dir=tmp_path, visual_shapes=False)
+    assert e.value.field == "object_types.t"

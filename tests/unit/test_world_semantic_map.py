@@ -131,3 +131,30 @@ def test_missing_and_malformed_files(tmp_path):
         read_urdf(two_roots)
     with World(visual_shapes=False) as world, pytest.raises(ModelLoadError):
         world.add_environment(tmp_path / "nothere.urdf")
+
+
+def test_link_poses_follow_a_branching_tree(tmp_path):
+    """Forward kinematics over a checked tree: each link once, offsets composed from the root."""
+    body = (
+        '<link name="root"/><link name="a"/><link name="b"/><link name="c"/>'
+        '<joint name="ja" type="fixed"><parent link="root"/><child link="a"/>'
+        '<origin xyz="1 0 0"/></joint>'
+        '<joint name="jb" type="fixed"><parent link="root"/><child link="b"/>'
+        '<origin xyz="0 2 0" rpy="0 0 1.5707963267948966"/></joint>'
+        '<joint name="jc" type="fixed"><parent link="b"/><child link="c"/>'
+        '<origin xyz="1 0 0"/></joint>'
+    )
+    path = _write(tmp_path, body)
+    path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())  # a UTF-8 byte-order mark is fine
+    model = read_urdf(path)
+    assert model.root_link == "root"
+    assert model.link("a").pose_in_root.position == pytest.approx((1.0, 0.0, 0.0))
+    assert model.link("c").pose_in_root.position == pytest.approx((0.0, 3.0, 0.0), abs=1e-12)
+
+
+def test_lengths_beyond_a_kilometre_are_refused(tmp_path):
+    """A 1e300 m box used to load (and blow up costmap extents); 1000 m is the limit."""
+    box = '<link name="a"><collision><geometry><box size="{} 1 1"/></geometry></collision></link>'
+    read_urdf(_write(tmp_path, box.format("1000"), "ok.urdf"))
+    with pytest.raises(ModelLoadError, match=r"link 'a' box size: expected numbers within \+-1000"):
+        read_urdf(_write(tmp_path, box.format("1000.5"), "big.urdf"))

@@ -3,6 +3,8 @@
 The packaged ``default.toml`` holds the thesis (2012) values; :class:`Knowledge` loads and
 validates it (or any other document), hands out frozen values, and makes overridden copies.
 :func:`knowledge_facts` renders it as fact texts for the rule engine.
+:func:`knowledge_for_world` adds derived entries for the types a world registered (scene
+``object_types``) that the knowledge base does not know.
 """
 
 from __future__ import annotations
@@ -22,3 +24,4 @@ from .model import SupportSide as SupportSide
 from .model import TableSettingInfo as TableSettingInfo
 from .schema import KnowledgeValueError as KnowledgeValueError
 from .schema import UnknownKnowledgeKeyError as UnknownKnowledgeKeyError
+from .world_types import knowledge_for_world as knowledge_for_world

@@ -17,6 +17,11 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..pose import Pose, Vector3, rotation_matrix
 
+MAX_MODEL_LENGTH_M = 1.0e3
+"""The largest coordinate magnitude or size (m) accepted from a model or scene file: URDF
+origins and geometry sizes, mesh vertices and scales, scene positions. A kilometre is far beyond
+any household scene, and pybullet's single-precision floats still resolve 0.1 mm there."""
+
 # Points on a cylinder's rim per circle. A multiple of 4, so that the +-x and +-y extremes are
 # exact; a tilted cylinder's extent is under-estimated by at most r * (1 - cos(pi / 32)) = 0.5 %.
 CYLINDER_RIM_POINTS = 32

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ModelLoadError
-from .geometry import read_only
+from .geometry import MAX_MODEL_LENGTH_M, read_only
 
 
 def mesh_hull_points(
@@ -23,7 +23,8 @@ def mesh_hull_points(
     """Return the convex hull vertices of a mesh file, scaled, in the mesh frame: ``(N, 3)``, m.
 
     Raises:
-        ModelLoadError: the file is missing, unreadable or holds no 3-D geometry.
+        ModelLoadError: the file is missing, unreadable or holds no 3-D geometry, or a scaled
+            vertex is not finite or lies beyond :data:`~.geometry.MAX_MODEL_LENGTH_M`.
     """
     mesh_path = Path(path)
     if not mesh_path.is_file():
@@ -35,6 +36,10 @@ def mesh_hull_points(
         vertices = np.asarray(mesh.vertices, dtype=float) * np.asarray(scale, dtype=float)
         if len(vertices) < 4:
             raise ValueError(f"only {len(vertices)} vertices")
+        if not np.all(np.isfinite(vertices)):
+            raise ValueError("a vertex coordinate is not finite")
+        if np.abs(vertices).max() > MAX_MODEL_LENGTH_M:
+            raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
         hull = trimesh.convex.convex_hull(vertices)
         return read_only(np.asarray(hull.vertices, dtype=float))
     except ModelLoadError:

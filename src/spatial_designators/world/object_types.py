@@ -22,7 +22,13 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InvalidInputError, ModelLoadError, UnknownNameError
-from .geometry import OrientedBox, box_of_points, read_only, transform_points
+from .geometry import (
+    MAX_MODEL_LENGTH_M,
+    OrientedBox,
+    box_of_points,
+    read_only,
+    transform_points,
+)
 from .meshes import mesh_hull_points
 from .semantic_map import geometry_points
 from .urdf import PackageMap, UrdfModel, read_urdf
@@ -70,8 +76,22 @@ class ObjectType:
             raise InvalidInputError(f"object type name must be a non-empty string: {self.name!r}")
         if (self.urdf_path is None) == (self.mesh_path is None):
             raise InvalidInputError(f"object type '{self.name}' needs a URDF or a mesh path")
-        if not (math.isfinite(self.mass_kg) and self.mass_kg > 0.0):
+        try:
+            mass = float(self.mass_kg)
+            scale = tuple(float(s) for s in self.mesh_scale)
+        except (TypeError, ValueError, OverflowError) as e:
+            raise InvalidInputError(
+                f"object type '{self.name}': mass and mesh scale must be finite numbers"
+            ) from e
+        if not (math.isfinite(mass) and mass > 0.0):
             raise InvalidInputError(f"object type '{self.name}': mass must be > 0 kg")
+        if len(scale) != 3 or not all(
+            math.isfinite(s) and 0.0 < abs(s) <= MAX_MODEL_LENGTH_M for s in scale
+        ):
+            raise InvalidInputError(
+                f"object type '{self.name}': mesh scale must be 3 non-zero factors within "
+                f"+-{MAX_MODEL_LENGTH_M:g}, got {self.mesh_scale!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -165,9 +185,22 @@ class ObjectTypeRegistry:
         scale: float | tuple[float, float, float] = 1.0,
         replace: bool = False,
     ) -> ObjectType:
-        """Register a type modelled by a mesh file in metres (collided with as its hull)."""
-        s = (float(scale),) * 3 if isinstance(scale, int | float) else tuple(map(float, scale))
-        t = ObjectType(name, mesh_path=Path(mesh_path).resolve(), mass_kg=mass_kg, mesh_scale=s)  # type: ignore[arg-type]
+        """Register a type modelled by a mesh file in metres (collided with as its hull).
+
+        ``scale`` multiplies the mesh's coordinates (one factor or one per axis); ``mass_kg``
+        is the body's mass, kg.
+        """
+        try:
+            s = (float(scale),) * 3 if isinstance(scale, int | float) else tuple(map(float, scale))
+            mass = float(mass_kg)
+        except (TypeError, ValueError, OverflowError) as e:
+            raise InvalidInputError(
+                f"object type '{name}': scale and mass must be finite numbers, "
+                f"got {scale!r} and {mass_kg!r}"
+            ) from e
+        if len(s) != 3:
+            raise InvalidInputError(f"object type '{name}': scale needs 1 or 3 factors: {scale!r}")
+        t = ObjectType(name, mesh_path=Path(mesh_path).resolve(), mass_kg=mass, mesh_scale=s)  # type: ignore[arg-type]
         return self.register(t, replace=replace)
 
     def get(self, name: str) -> ObjectType:

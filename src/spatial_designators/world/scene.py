@@ -12,6 +12,7 @@ Format (paths are relative to the scene file, or to ``base_dir`` for a dict)::
       "objects": [{"name": "plate-1", "type": "plate",
                    "position": [x, y] | [x, y, z], "yaw": 0.0,
                    "surface": "table_surface"}],                    (yaw, surface optional)
+      "allow_overlaps": false,                                      (optional)
       "description": "free text"                                    (optional)
     }
 
@@ -19,21 +20,59 @@ Format (paths are relative to the scene file, or to ``base_dir`` for a dict)::
 (or on ``surface`` when given); with no surface there it rests on the floor (z = 0).
 ``[x, y, z]`` puts the object's frame there. Every error is a :class:`SceneFileError` whose
 ``field`` is the JSON path of the offending value, e.g. ``objects[2].type``.
+
+Hostile files end in that error too, never in a traceback or a hang:
+
+- **encoding**: UTF-8 (a byte-order mark is allowed); UTF-16 and UTF-32 only with a byte-order
+  mark. Anything else (Latin-1, UTF-16 without a mark) is refused with the line of the first
+  bad byte and the advice to save the file as UTF-8.
+- **structure**: JSON nested deeper than :data:`MAX_NESTING` levels (a scene needs 4) and a
+  key given twice in one JSON object (at any depth; JSON parsers silently keep the last) are
+  refused, naming the line or the key's path.
+- **numbers**: a number written with more than :data:`MAX_NUMBER_CHARS` characters, and any
+  coordinate beyond :data:`~.geometry.MAX_MODEL_LENGTH_M` or yaw beyond +-1000 rad (also NaN and
+  infinities) are refused naming the field.
+- **overlaps**: two objects whose collision shapes overlap by more than
+  :data:`OVERLAP_TOLERANCE_M` are refused naming both and the penetration depth, unless the
+  scene says ``"allow_overlaps": true``; objects that merely touch (resting on each other or
+  side by side) are fine.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import os
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from ..errors import ModelLoadError, SceneFileError, SpatialDesignatorError, UnknownNameError
+from .geometry import MAX_MODEL_LENGTH_M
+from .scene_json import MAX_NESTING as MAX_NESTING
+from .scene_json import MAX_NUMBER_CHARS as MAX_NUMBER_CHARS
+from .scene_json import _LongNumber, read_scene_json
 from .world import World
 
-_TOP_KEYS = ("environment", "packages", "object_types", "robot", "objects", "description")
+MAX_YAW_RAD = 1000.0
+"""Yaws (rad) are accepted in ``[-MAX_YAW_RAD, MAX_YAW_RAD]`` (any turn a computation may give;
+huge values are refused rather than silently losing their precision)."""
+
+MAX_MASS_KG = 1.0e3
+"""The heaviest household object a scene may declare, kg."""
+
+OVERLAP_TOLERANCE_M = 2.0e-3
+"""Penetration depth (m) still counted as two objects touching, not overlapping."""
+
+_TOP_KEYS = (
+    "environment",
+    "packages",
+    "object_types",
+    "robot",
+    "objects",
+    "allow_overlaps",
+    "description",
+)
 _OBJECT_KEYS = ("name", "type", "position", "yaw", "surface")
 _ROBOT_KEYS = ("type", "base", "torso_height_m", "joint_positions")
 
@@ -57,19 +96,43 @@ def _string(value: Any, where: str) -> str:
     return value
 
 
-def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
+def _number(
+    value: Any,
+    where: str,
+    low: float = -MAX_MODEL_LENGTH_M,
+    high: float = MAX_MODEL_LENGTH_M,
+) -> float:
+    """``value`` as a float in ``[low, high]``; a :class:`SceneFileError` naming ``where``."""
+    if isinstance(value, bool) or not isinstance(value, int | float | _LongNumber):
         raise SceneFileError(where, f"must be a number, got {value!r}")
-    if not math.isfinite(value):
+    if isinstance(value, float) and not math.isfinite(value):
         raise SceneFileError(where, f"must be finite, got {value!r}")
+    if isinstance(value, _LongNumber) or not low <= value <= high:
+        shown = repr(value) if isinstance(value, _LongNumber | float) else _integer_text(value)
+        raise SceneFileError(where, f"must be within [{low:g}, {high:g}], got {shown}")
     return float(value)
+
+
+def _integer_text(value: int) -> str:
+    if abs(value) < 10**15:
+        return str(value)
+    return f"an integer of about {int(value.bit_length() * math.log10(2)) + 1} digits"
 
 
 def _numbers(value: Any, where: str, lengths: tuple[int, ...]) -> list[float]:
     wanted = " or ".join(str(n) for n in lengths)
     if not isinstance(value, (list, tuple)) or len(value) not in lengths:
-        raise SceneFileError(where, f"must be a list of {wanted} numbers, got {value!r}")
+        raise SceneFileError(where, f"must be a list of {wanted} numbers, got {_short(value)}")
     return [_number(v, f"{where}[{i}]") for i, v in enumerate(value)]
+
+
+def _yaw(value: Any, where: str) -> float:
+    return _number(value, where, -MAX_YAW_RAD, MAX_YAW_RAD)
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _path(value: Any, where: str, base_dir: Path) -> Path:
@@ -81,17 +144,7 @@ def _read(source: str | os.PathLike[str] | Mapping[str, Any]) -> tuple[Mapping[s
     if isinstance(source, Mapping):
         return source, Path.cwd()
     path = Path(source)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise SceneFileError("scene", f"cannot read '{path}': {e.strerror or e}") from e
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise SceneFileError("scene", f"invalid JSON in '{path}': {e}") from e
-    if not isinstance(data, dict):
-        raise SceneFileError("scene", f"must be a JSON object, got {type(data).__name__}")
-    return data, path.resolve().parent
+    return read_scene_json(path), path.resolve().parent
 
 
 def load_scene(
@@ -115,6 +168,8 @@ def load_scene(
     data = _object(data, "scene")
     root = Path(base_dir) if base_dir is not None else default_dir
     _unknown_keys(data, _TOP_KEYS, "")
+    if not isinstance(data.get("description", ""), str):
+        raise SceneFileError("description", f"must be a string, got {_short(data['description'])}")
     if "environment" not in data:
         raise SceneFileError("environment", "missing field ('kitchen' or a URDF path)")
     packages = {
@@ -132,6 +187,11 @@ def load_scene(
             raise SceneFileError("objects", f"must be a list, got {type(objects).__name__}")
         for i, entry in enumerate(objects):
             _add_object(world, _object(entry, f"objects[{i}]"), f"objects[{i}]")
+        allow_overlaps = data.get("allow_overlaps", False)
+        if not isinstance(allow_overlaps, bool):
+            raise SceneFileError("allow_overlaps", f"must be true or false, got {allow_overlaps!r}")
+        if not allow_overlaps:
+            check_overlaps(world)
     except BaseException:
         world.close()
         raise
@@ -153,9 +213,16 @@ def _environment(world: World, value: Any, packages: dict[str, str], root: Path)
         raise SceneFileError("environment", str(e)) from e
 
 
+_TYPE_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
+
+
 def _object_types(world: World, types: Mapping[str, Any], root: Path) -> None:
     for name, spec in types.items():
         where = f"object_types.{name}"
+        if not _TYPE_NAME.match(name):
+            raise SceneFileError(
+                where, "type names must start with a letter and hold only letters, digits, _ and -"
+            )
         spec = _object(spec, where)
         _unknown_keys(spec, ("urdf", "mesh", "mass_kg", "scale"), where)
         try:
@@ -165,15 +232,23 @@ def _object_types(world: World, types: Mapping[str, Any], root: Path) -> None:
                 world.object_types.register_mesh(
                     name,
                     _path(spec["mesh"], f"{where}.mesh", root),
-                    mass_kg=_number(spec.get("mass_kg", 0.1), f"{where}.mass_kg"),
-                    scale=_number(spec.get("scale", 1.0), f"{where}.scale"),
+                    mass_kg=_positive(spec.get("mass_kg", 0.1), f"{where}.mass_kg", MAX_MASS_KG),
+                    scale=_positive(spec.get("scale", 1.0), f"{where}.scale", MAX_MODEL_LENGTH_M),
                 )
             else:
                 raise SceneFileError(where, "needs a 'urdf' or a 'mesh' file")
+            world.object_types.shape(name)  # read and check the model now, not at first use
         except SceneFileError:
             raise
         except SpatialDesignatorError as e:
             raise SceneFileError(where, str(e)) from e
+
+
+def _positive(value: Any, where: str, high: float) -> float:
+    v = _number(value, where, 0.0, high)
+    if v <= 0.0:
+        raise SceneFileError(where, f"must be > 0, got {v!r}")
+    return v
 
 
 def _robot(world: World, spec: Mapping[str, Any]) -> None:
@@ -183,7 +258,11 @@ def _robot(world: World, spec: Mapping[str, Any]) -> None:
         raise SceneFileError("robot.type", f"unknown robot type '{robot_type}'; known: pr2")
     if "base" not in spec:
         raise SceneFileError("robot.base", "missing field ([x, y, yaw])")
-    x, y, yaw = _numbers(spec["base"], "robot.base", (3,))
+    base = spec["base"]
+    if not isinstance(base, (list, tuple)) or len(base) != 3:
+        raise SceneFileError("robot.base", f"must be a list of 3 numbers, got {_short(base)}")
+    x, y = (_number(base[i], f"robot.base[{i}]") for i in (0, 1))
+    yaw = _yaw(base[2], "robot.base[2]")
     joints = {
         _string(k, "robot.joint_positions"): _number(v, f"robot.joint_positions.{k}")
         for k, v in _object(spec.get("joint_positions", {}), "robot.joint_positions").items()
@@ -216,7 +295,7 @@ def _add_object(world: World, spec: Mapping[str, Any], where: str) -> None:
         message = str(UnknownNameError("type", type_name, world.object_types.names))
         raise SceneFileError(f"{where}.type", message)
     position = _numbers(spec["position"], f"{where}.position", (2, 3))
-    yaw = _number(spec.get("yaw", 0.0), f"{where}.yaw")
+    yaw = _yaw(spec.get("yaw", 0.0), f"{where}.yaw")
     surface = spec.get("surface")
     if surface is not None:
         surface = _string(surface, f"{where}.surface")
@@ -227,6 +306,31 @@ def _add_object(world: World, spec: Mapping[str, Any], where: str) -> None:
         world.add_object(name, type_name, position, yaw_rad=yaw, surface=surface)
     except ModelLoadError as e:
         raise SceneFileError(f"{where}.type", str(e)) from e
+
+
+def check_overlaps(world: World, tolerance_m: float = OVERLAP_TOLERANCE_M) -> None:
+    """Refuse a world in which two household objects overlap by more than ``tolerance_m``.
+
+    Objects that touch (resting on each other, side by side: penetration up to ``tolerance_m``,
+    m) are fine. The field named is the later object's, ``objects[j]`` in scene order.
+
+    Raises:
+        SceneFileError: naming both objects and the penetration depth (m).
+    """
+    names = world.object_names
+    index = {n: i for i, n in enumerate(names)}
+    for i, name in enumerate(names):
+        report = world.contacts(name, penetration_tolerance_m=tolerance_m)
+        for contact in report.penetrating("object"):
+            j = index.get(contact.body)
+            if j is None or j <= i:
+                continue
+            raise SceneFileError(
+                f"objects[{j}]",
+                f"'{contact.body}' overlaps '{name}' (objects[{i}]) by "
+                f"{-contact.distance_m:.3f} m (penetration depth; objects may touch, up to "
+                f'{tolerance_m * 1e3:g} mm); move them apart, or set "allow_overlaps": true',
+            )
 
 
 def _r(value: float) -> float:

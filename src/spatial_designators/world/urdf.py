@@ -7,6 +7,16 @@ a loader (pybullet) that does not understand ``package://``.
 
 Mesh references are resolved as: ``package://NAME/rest`` -> ``packages[NAME] / rest``;
 ``file:///abs`` and absolute paths as they are; relative paths against the URDF's folder.
+
+Every file is checked before anything reaches pybullet (which segfaults on a link with two
+parents, and whose importer this module's own traversal would follow round a joint cycle
+forever): the text must be UTF-8; the links and joints must form one tree (unique non-empty
+names, joints naming existing links, at most one parent joint per link, no link its own child,
+no cycle, exactly one root); and every number pybullet reads (origins, geometry sizes, mesh
+scales, masses, inertias, joint axes, limits and dynamics) must be finite, lengths at most
+:data:`~spatial_designators.world.geometry.MAX_MODEL_LENGTH_M` in magnitude and joint axes not
+zero. Each violation is a :class:`~spatial_designators.errors.ModelLoadError` naming the file and
+the link or joint.
 """
 
 from __future__ import annotations
@@ -15,7 +25,7 @@ import math
 import os
 import re
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -23,6 +33,7 @@ from typing import Literal
 
 from ..errors import ModelLoadError, UnknownNameError
 from ..pose import Pose, Quaternion, Vector3, quaternion_multiply
+from .geometry import MAX_MODEL_LENGTH_M
 
 PackageMap = Mapping[str, "str | os.PathLike[str]"]
 """ROS package name -> folder holding that package's files."""
@@ -98,33 +109,140 @@ def quaternion_from_rpy(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Qu
     return quaternion_multiply(q, axis(0, roll_rad))
 
 
-def _floats(text: str | None, n: int, default: float, where: str) -> tuple[float, ...]:
+def _floats(
+    text: str | None, n: int, default: float, where: str, limit: float | None = None
+) -> tuple[float, ...]:
+    """Parse ``n`` finite numbers (one number stands for all ``n``), each ``|v| <= limit``."""
     if text is None:
         return (default,) * n
+    wanted = "a number" if n == 1 else f"{n} numbers"
     try:
         values = tuple(float(v) for v in text.split())
     except ValueError as e:
-        raise ModelLoadError(f"{where}: expected {n} numbers, got {text!r}") from e
+        raise ModelLoadError(f"{where}: expected {wanted}, got {text[:80]!r}") from e
     if len(values) == 1 and n > 1:
         values = values * n
-    if len(values) != n or not all(math.isfinite(v) for v in values):
-        raise ModelLoadError(f"{where}: expected {n} finite numbers, got {text!r}")
+    if len(values) != n:
+        raise ModelLoadError(f"{where}: expected {wanted}, got {text[:80]!r}")
+    if not all(math.isfinite(v) for v in values):
+        raise ModelLoadError(f"{where}: expected finite numbers, got {text[:80]!r}")
+    if limit is not None and any(abs(v) > limit for v in values):
+        raise ModelLoadError(f"{where}: expected numbers within +-{limit:g}, got {text[:80]!r}")
     return values
 
 
 def _extents(text: str | None, n: int, where: str) -> tuple[float, ...]:
-    values = _floats(text, n, 0.0, where)
+    values = _floats(text, n, 0.0, where, MAX_MODEL_LENGTH_M)
     if any(v < 0.0 for v in values):
-        raise ModelLoadError(f"{where}: expected {n} numbers >= 0, got {text!r}")
+        raise ModelLoadError(f"{where}: expected numbers >= 0, got {text[:80]!r}")
     return values
 
 
 def _origin(element: ET.Element | None, where: str) -> Pose:
     if element is None:
         return Pose()
-    xyz = _floats(element.get("xyz"), 3, 0.0, f"{where} origin xyz")
+    xyz = _floats(element.get("xyz"), 3, 0.0, f"{where} origin xyz", MAX_MODEL_LENGTH_M)
     rpy = _floats(element.get("rpy"), 3, 0.0, f"{where} origin rpy")
     return Pose(xyz, quaternion_from_rpy(*rpy))  # type: ignore[arg-type]
+
+
+_FINITE_ATTRIBUTES = {
+    "mass": ("value",),
+    "inertia": ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"),
+    "limit": ("lower", "upper", "effort", "velocity"),
+    "dynamics": ("damping", "friction"),
+}
+"""Numbers pybullet reads besides origins and geometry: they must be finite when given."""
+
+
+def _check_numbers(element: ET.Element, where: str) -> None:
+    """Check every number of a ``<link>`` or ``<joint>`` that pybullet reads (see the module)."""
+    for e in element.iter():
+        tag = e.tag
+        if tag == "origin":
+            _origin(e, where)
+        elif tag == "box":
+            _extents(e.get("size"), 3, f"{where} box size")
+        elif tag in ("cylinder", "sphere"):
+            _extents(e.get("radius"), 1, f"{where} {tag} radius")
+            if tag == "cylinder":
+                _extents(e.get("length"), 1, f"{where} cylinder length")
+        elif tag == "mesh":
+            _floats(e.get("scale"), 3, 1.0, f"{where} mesh scale", MAX_MODEL_LENGTH_M)
+        elif tag == "axis":
+            axis = _floats(e.get("xyz"), 3, 0.0, f"{where} axis xyz")
+            moving = element.tag == "joint" and element.get("type") != "fixed"
+            if moving and e.get("xyz") is not None and not any(axis):
+                # a fixed joint's axis is ignored (TIAGo's fixed joints say "0 0 0")
+                raise ModelLoadError(f"{where} axis xyz: must not be zero, got {e.get('xyz')!r}")
+        for name in _FINITE_ATTRIBUTES.get(tag, ()):
+            value = _floats(e.get(name), 1, 0.0, f"{where} <{tag}> {name}")[0]
+            if tag == "mass" and value < 0.0:
+                raise ModelLoadError(f"{where} mass: must be >= 0 kg, got {value!r}")
+
+
+def _tree_root(where: str, link_names: Sequence[str], joints: Sequence[UrdfJoint]) -> str:
+    """Check that links and joints form one tree (see the module docstring); return its root.
+
+    Raises:
+        ModelLoadError: naming the link or joint at fault.
+    """
+    links: set[str] = set()
+    for name in link_names:
+        if not name:
+            raise ModelLoadError(f"{where}: a <link> has no name")
+        if name in links:
+            raise ModelLoadError(f"{where}: link name '{name}' is used twice")
+        links.add(name)
+    if not links:
+        raise ModelLoadError(f"{where}: no <link>")
+    parent_joint: dict[str, UrdfJoint] = {}
+    joint_names: set[str] = set()
+    for j in joints:
+        if not j.name:
+            raise ModelLoadError(f"{where}: a <joint> has no name")
+        if j.name in joint_names:
+            raise ModelLoadError(f"{where}: joint name '{j.name}' is used twice")
+        joint_names.add(j.name)
+        for end in (j.parent, j.child):
+            if end not in links:
+                raise ModelLoadError(f"{where}: joint '{j.name}' names unknown link '{end}'")
+        if j.parent == j.child:
+            raise ModelLoadError(f"{where}: joint '{j.name}' makes link '{j.child}' its own child")
+        other = parent_joint.get(j.child)
+        if other is not None:
+            raise ModelLoadError(
+                f"{where}: link '{j.child}' has two parent joints, '{other.name}' and "
+                f"'{j.name}' (a URDF is a tree: each link has at most one parent)"
+            )
+        parent_joint[j.child] = j
+    roots = [n for n in link_names if n not in parent_joint]
+    if len(roots) > 1:
+        raise ModelLoadError(f"{where}: expected one root link, found {roots}")
+    children: dict[str, list[str]] = {}
+    for j in joints:
+        children.setdefault(j.parent, []).append(j.child)
+    reached = set(roots)
+    stack = list(roots)
+    while stack:
+        for child in children.get(stack.pop(), ()):
+            if child not in reached:
+                reached.add(child)
+                stack.append(child)
+    stray = [n for n in link_names if n not in reached]
+    if stray:  # every link has one parent, so climbing from a stray link must go round a cycle
+        path = [stray[0]]
+        while path.count(path[-1]) < 2:
+            path.append(parent_joint[path[-1]].parent)
+        cycle = path[path.index(path[-1]) :][::-1]
+        cycle_joints = ", ".join(f"'{parent_joint[c].name}'" for c in cycle[1:])
+        raise ModelLoadError(
+            f"{where}: the joints form a cycle: link "
+            + " -> ".join(f"'{c}'" for c in cycle)
+            + f" (joints {cycle_joints})"
+            + ("" if roots else "; there is no root link")
+        )
+    return roots[0]
 
 
 def resolve_uri(uri: str, packages: PackageMap, base_dir: Path) -> Path:
@@ -170,7 +288,7 @@ def _geometry(collision: ET.Element, where: str, resolved: dict[str, Path]) -> G
         length = _extents(shape.get("length"), 1, f"{where} length")[0]
         return Geometry("cylinder", origin, (2 * r, 2 * r, length))
     if shape.tag == "mesh":
-        scale = _floats(shape.get("scale"), 3, 1.0, f"{where} mesh scale")
+        scale = _floats(shape.get("scale"), 3, 1.0, f"{where} mesh scale", MAX_MODEL_LENGTH_M)
         path = resolved.get(shape.get("filename", ""))
         if path is None:
             raise ModelLoadError(f"{where}: mesh without a filename")
@@ -192,9 +310,17 @@ def read_urdf(path: str | os.PathLike[str], packages: PackageMap | None = None) 
     urdf_path = Path(path).resolve()
     packages = dict(packages or {})
     try:
-        text = urdf_path.read_text(encoding="utf-8")
+        data = urdf_path.read_bytes()
     except OSError as e:
         raise ModelLoadError(f"cannot read URDF '{urdf_path}': {e.strerror or e}") from e
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        raise ModelLoadError(
+            f"URDF '{urdf_path}' is not UTF-8 text (byte 0x{data[e.start]:02x} on line {line}); "
+            "save it as UTF-8"
+        ) from e
     try:
         robot = ET.fromstring(text)
     except ET.ParseError as e:
@@ -227,32 +353,26 @@ def read_urdf(path: str | os.PathLike[str], packages: PackageMap | None = None) 
             UrdfJoint(name, joint_type, parent.get("link", ""), child.get("link", ""), origin)  # type: ignore[arg-type]
         )
 
-    link_elements = {link.get("name", ""): link for link in robot.findall("link")}
-    children = {j.child for j in joints}
-    roots = [n for n in link_elements if n not in children]
-    if len(roots) != 1:
-        raise ModelLoadError(f"{where_file}: expected one root link, found {roots}")
+    link_list = robot.findall("link")
+    root = _tree_root(where_file, [link.get("name", "") for link in link_list], joints)
+    for j in robot.findall("joint"):
+        _check_numbers(j, f"{where_file} joint '{j.get('name', '')}'")
+    link_elements = {link.get("name", ""): link for link in link_list}
     by_parent: dict[str, list[UrdfJoint]] = {}
     for j in joints:
-        for end in (j.parent, j.child):
-            if end not in link_elements:
-                raise ModelLoadError(f"{where_file}: joint '{j.name}' names unknown link '{end}'")
         by_parent.setdefault(j.parent, []).append(j)
-
-    poses = {roots[0]: Pose()}
-    stack = [roots[0]]
-    while stack:
+    poses = {root: Pose()}
+    stack = [root]
+    while stack:  # a tree (checked above): each link is reached exactly once
         parent_name = stack.pop()
         for j in by_parent.get(parent_name, ()):
             poses[j.child] = poses[parent_name] @ j.origin_in_parent
             stack.append(j.child)
 
-    unreachable = sorted(set(link_elements) - set(poses))
-    if unreachable:
-        raise ModelLoadError(f"{where_file}: links not connected to the root: {unreachable}")
     links: dict[str, UrdfLink] = {}
     for name, element in link_elements.items():
         where = f"{where_file} link '{name}'"
+        _check_numbers(element, where)
         geometries = tuple(
             g
             for c in element.findall("collision")
@@ -270,7 +390,7 @@ def read_urdf(path: str | os.PathLike[str], packages: PackageMap | None = None) 
     return UrdfModel(
         path=urdf_path,
         name=robot.get("name", urdf_path.stem),
-        root_link=roots[0],
+        root_link=root,
         links=MappingProxyType(links),
         joints=tuple(joints),
         resolved_text=resolved_text,

@@ -17,7 +17,12 @@
   <material name="counter">
     <color rgba="0.35 0.35 0.38 1"/>
   </material>
-  <link name="world"/>
+  <link name="world">
+    <inertial>
+      <mass value="1"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+  </link>
   <link name="floor">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -99,6 +104,10 @@
     </collision>
   </link>
   <link name="kitchen_island_footprint">
+    <inertial>
+      <mass value="1"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
   </link>
   <link name="kitchen_island">
     <inertial>
@@ -133,6 +142,10 @@
     </collision>
   </link>
   <link name="sink_area_footprint">
+    <inertial>
+      <mass value="1"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
   </link>
   <link name="sink_area">
     <inertial>
