@@ -1,4 +1,5 @@
-"""Properties of the reader (total, round-tripping) and of unification (symmetry, idempotence)."""
+"""Properties of the reader (total, round-tripping), of unification (symmetry, idempotence)
+and of term equality (``==`` at any depth, duplicate removal)."""
 
 from __future__ import annotations
 
@@ -14,8 +15,10 @@ from spatial_designators.logic import (
     read_all,
     substitute,
     term_variables,
+    terms_equal,
     to_text,
     unify,
+    unique_terms,
 )
 
 FAST = settings(max_examples=250, deadline=None)
@@ -153,3 +156,36 @@ def test_unifier_is_idempotent(a, b):
 def test_a_term_unifies_with_itself(a):
     """Every term unifies with itself without new bindings."""
     assert unify(a, a, Substitution()) == {}
+
+
+# --- comparison -----------------------------------------------------------------------------
+
+eq_terms = st.recursive(
+    st.one_of(
+        st.sampled_from(["a", "b"]).map(Symbol),
+        st.sampled_from(["a", "b"]),
+        st.sampled_from([0, 1, 0.0, 1.0, -0.0, True]),
+        st.sampled_from(["?x", "?y"]).map(Var),
+    ),
+    lambda inner: st.lists(inner, max_size=3).map(tuple),
+    max_leaves=10,
+)
+
+
+@FAST
+@given(eq_terms, eq_terms)
+def test_terms_equal_is_python_equality(a, b):
+    """On terms shallow enough for Python, the iterative equality is exactly ``==``."""
+    assert terms_equal(a, b) == (a == b)
+
+
+@FAST
+@given(st.lists(eq_terms, max_size=12))
+def test_unique_terms_is_the_naive_dedup(items):
+    """Hash bucketing drops exactly what the quadratic first-occurrence dedup drops."""
+    naive: list = []
+    for x in items:
+        if not any(x == y for y in naive):
+            naive.append(x)
+    kept = unique_terms(items)
+    assert len(kept) == len(naive) and all(x is y for x, y in zip(kept, naive, strict=True))

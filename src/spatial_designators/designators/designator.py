@@ -15,6 +15,7 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..errors import DesignatorError
+from ..logic import Symbol, Term, to_term
 from .description import DescriptionLike, Property, format_description, parse_description
 
 if TYPE_CHECKING:
@@ -39,6 +40,7 @@ class Designator:
 
     def __init__(self, description: DescriptionLike = (), *, resolver: Resolver | None = None):
         self._properties: tuple[Property, ...] = parse_description(description)
+        self._terms: dict[str | None, tuple[tuple[Symbol, Term], ...]] | None = None
         self._resolver = resolver
         self._lock = threading.RLock()
         self._solution: Any = _UNSET
@@ -69,6 +71,22 @@ class Designator:
     def get_all(self, key: str) -> list[Any]:
         """The values of every property ``key``, in order."""
         return [v for k, v in self._properties if k == key]
+
+    def property_terms(self, key: str | None = None) -> tuple[tuple[Symbol, Term], ...]:
+        """The properties ``key`` (every property for None) as ``(key value)`` logic terms.
+
+        Built once per designator and indexed by key, so the ``desig-prop`` of a rule that
+        names its key costs the properties of that key, not all of them.
+        """
+        terms = self._terms
+        if terms is None:
+            index: dict[str | None, list[tuple[Symbol, Term]]] = {None: []}
+            for k, v in self._properties:
+                term = (Symbol(k), to_term(v))
+                index[None].append(term)
+                index.setdefault(k, []).append(term)
+            terms = self._terms = {k: tuple(v) for k, v in index.items()}
+        return terms.get(key, ())
 
     def property_keys(self) -> list[str]:
         """The property keys, in order (repeated keys repeated)."""

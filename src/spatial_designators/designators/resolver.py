@@ -2,208 +2,34 @@
 
 A :class:`Resolver` holds, per designator kind, *generators* (callables yielding candidate
 solutions) and *validators* (callables judging one candidate), each with a name and a priority
-(lower runs first). Referencing a designator opens a :class:`SolutionStream`: the generators'
-outputs concatenated lazily in priority order, filtered by the validators in priority order.
-At most ``max_consecutive_rejections`` candidates in a row may be rejected; one more ends the
-stream, as does the end of every generator, or ``max_seconds`` of work when set.
+(lower runs first). Referencing a designator checks its description (:mod:`.keys`) and opens a
+:class:`~.stream.SolutionStream`: the generators' outputs concatenated lazily in priority
+order, filtered by the validators in priority order. At most ``max_consecutive_rejections``
+candidates in a row may be rejected; one more ends the stream, as does the end of every
+generator, or ``max_seconds`` of work when set.
 """
 
 from __future__ import annotations
 
-import threading
-import time
-from collections import Counter
-from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
 
-from ..errors import (
-    DesignatorError,
-    DesignatorResolutionError,
-    InvalidInputError,
-    NoCandidatesError,
-    SpatialDesignatorError,
-    UnknownNameError,
-)
+from ..errors import InvalidInputError, UnknownNameError
 from ..logic import RuleBase
 from .description import DescriptionLike
-from .designator import _STREAM_END, DESIGNATOR_CLASSES, Designator
-from .verdicts import Verdict, as_verdict, combine, is_valid
+from .designator import DESIGNATOR_CLASSES, Designator
+from .keys import KeyTable
+from .stream import Entry
+from .stream import ResolutionStats as ResolutionStats
+from .stream import SolutionStream as SolutionStream
 
 Generator = Callable[[Designator], Iterable[Any]]
 Validator = Callable[[Designator, Any], Any]
 
 #: CRAM 2012's limit of consecutive rejections (the thesis value; later CRAM used 30).
 DEFAULT_MAX_CONSECUTIVE_REJECTIONS = 200
-
-
-@dataclass
-class _Entry:
-    name: str
-    function: Callable[..., Any]
-    priority: float
-    kinds: frozenset[str]
-    enabled: bool = True
-
-
-@dataclass
-class ResolutionStats:
-    """Diagnostics of one candidate stream.
-
-    Attributes:
-        candidates: Candidates produced by the generators so far.
-        accepted: Candidates that passed every validator.
-        rejections: Per validator name, the candidates it rejected.
-        by_generator: Per generator name, the candidates it produced.
-        seconds: Wall time spent generating and validating, s.
-        reason: Why the stream ended, or None while it may go on.
-        notes: Why generators produced nothing (e.g. a costmap whose product vanished).
-    """
-
-    candidates: int = 0
-    accepted: int = 0
-    rejections: Counter[str] = field(default_factory=Counter)
-    by_generator: Counter[str] = field(default_factory=Counter)
-    seconds: float = 0.0
-    reason: str | None = None
-    notes: list[str] = field(default_factory=list)
-
-
-class SolutionStream:
-    """The lazily filtered candidates of one designator chain (thread-safe)."""
-
-    def __init__(
-        self,
-        designator: Designator,
-        generators: list[_Entry],
-        validators: list[_Entry],
-        max_consecutive_rejections: int,
-        max_seconds: float | None,
-    ) -> None:
-        self._designator = designator
-        self._generators = generators
-        self._validators = validators
-        self._limit = max_consecutive_rejections
-        self._max_seconds = max_seconds
-        self._candidates: Iterator[tuple[str, Any]] = self._generate()
-        self._lock = threading.Lock()
-        self.stats = ResolutionStats()
-
-    def _generate(self) -> Iterator[tuple[str, Any]]:
-        for entry in self._generators:
-            try:
-                produced = entry.function(self._designator)
-                for candidate in produced if produced is not None else ():
-                    yield entry.name, candidate
-            except NoCandidatesError as e:
-                self.stats.notes.append(str(e))
-            except SpatialDesignatorError:
-                raise
-            except Exception as e:
-                raise DesignatorError(
-                    f"generator '{entry.name}' failed on {self._designator.description_text()}: "
-                    f"{type(e).__name__}: {e}"
-                ) from e
-
-    def _judge(self, candidate: Any) -> tuple[bool, str | None, str | None]:
-        """Run the validators; return (valid, rejecting validator, reason to stop searching).
-
-        A validator that raises :class:`NoCandidatesError` rejects the candidate and ends the
-        stream (it knows no later candidate can pass, e.g. after many expensive failures).
-        """
-        state = Verdict.UNKNOWN
-        maybe_by: str | None = None
-        for entry in self._validators:
-            try:
-                verdict = as_verdict(entry.function(self._designator, candidate))
-            except NoCandidatesError as e:
-                return False, entry.name, str(e)
-            except SpatialDesignatorError:
-                raise
-            except Exception as e:
-                raise DesignatorError(
-                    f"validator '{entry.name}' failed on {self._designator.description_text()}: "
-                    f"{type(e).__name__}: {e}"
-                ) from e
-            if verdict is Verdict.REJECT:
-                return False, entry.name, None
-            if verdict is Verdict.MAYBE_REJECT and state is not Verdict.ACCEPT:
-                maybe_by = entry.name
-            state = combine(state, verdict)
-        return is_valid(state), maybe_by, None
-
-    def next_solution_or_none(self) -> Any:
-        """The next valid candidate, or the end sentinel when the stream has ended."""
-        with self._lock:
-            if self.stats.reason is not None:
-                return _STREAM_END
-            start = time.perf_counter()
-            try:
-                return self._advance(start)
-            finally:
-                self.stats.seconds += time.perf_counter() - start
-
-    def _advance(self, start: float) -> Any:
-        stats = self.stats
-        consecutive = 0
-        while True:
-            if self._max_seconds is not None and (
-                stats.seconds + time.perf_counter() - start > self._max_seconds
-            ):
-                stats.reason = f"time limit of {self._max_seconds:g} s reached"
-                return _STREAM_END
-            item = next(self._candidates, None)
-            if item is None:
-                stats.reason = "the generators have no more candidates"
-                return _STREAM_END
-            generator_name, candidate = item
-            stats.candidates += 1
-            stats.by_generator[generator_name] += 1
-            valid, rejected_by, stop = self._judge(candidate)
-            if valid:
-                stats.accepted += 1
-                return candidate
-            stats.rejections[rejected_by or "?"] += 1
-            if stop is not None:
-                stats.reason = f"validator '{rejected_by}' ended the search: {stop}"
-                return _STREAM_END
-            consecutive += 1
-            if consecutive > self._limit:
-                stats.reason = (
-                    f"{consecutive} consecutive candidates rejected "
-                    f"(limit {self._limit} consecutive rejections)"
-                )
-                return _STREAM_END
-
-    def next_solution(self) -> Any:
-        """The next valid candidate.
-
-        Raises:
-            DesignatorResolutionError: the stream has ended; carries the diagnostics.
-        """
-        solution = self.next_solution_or_none()
-        if solution is _STREAM_END:
-            raise self.error()
-        return solution
-
-    def error(self) -> DesignatorResolutionError:
-        """The resolution error describing how this stream ended."""
-        s = self.stats
-        if not self._generators:
-            reason = f"no generator is registered for {self._designator.kind} designators"
-        elif s.candidates == 0:
-            reason = "no generator produced a candidate"
-        else:
-            reason = s.reason or "stream ended"
-        return DesignatorResolutionError(
-            self._designator.description_text(),
-            s.candidates,
-            dict(s.rejections),
-            reason,
-            notes=s.notes,
-        )
 
 
 def _seeded(seed: Any) -> np.random.Generator:
@@ -228,6 +54,10 @@ class Resolver:
         max_seconds: Optional bound on the work (s) spent finding one solution.
         rng: The random generator every sampler draws from, or a seed for one (default seed
             0: resolution is reproducible unless the caller asks otherwise).
+        refuse_empty: Refuse designators without properties
+            (:class:`~.keys.EmptyDescriptionError`, an ``InvalidInputError``) when they are
+            referenced. Off by default, as generators of your own may need no description;
+            a resolver of spatial descriptions (the :class:`SpatialReasoner`'s) turns it on.
 
     Attributes:
         costmaps: The costmap machinery (:class:`CostmapSupport`): the sampler policy, the
@@ -241,6 +71,7 @@ class Resolver:
         max_consecutive_rejections: int = DEFAULT_MAX_CONSECUTIVE_REJECTIONS,
         max_seconds: float | None = None,
         rng: np.random.Generator | int | None = 0,
+        refuse_empty: bool = False,
     ) -> None:
         from .costmap_rules import install_costmap_rules
         from .rules import install_designator_rules
@@ -248,9 +79,10 @@ class Resolver:
         self.max_consecutive_rejections = max_consecutive_rejections
         self.max_seconds = max_seconds
         self.rule_base = rule_base if rule_base is not None else RuleBase()
-        self._generators: dict[str, _Entry] = {}
-        self._validators: dict[str, _Entry] = {}
-        self._known_keys: dict[str, set[str]] = {kind: set() for kind in DESIGNATOR_CLASSES}
+        self._generators: dict[str, Entry] = {}
+        self._validators: dict[str, Entry] = {}
+        self._keys = KeyTable(DESIGNATOR_CLASSES)
+        self.refuse_empty = refuse_empty
         self.rng = rng if isinstance(rng, np.random.Generator) else _seeded(rng)
         install_designator_rules(self)
         self.costmaps = install_costmap_rules(self)
@@ -271,6 +103,17 @@ class Resolver:
         self._max_rejections = value
 
     @property
+    def refuse_empty(self) -> bool:
+        """Whether designators without properties are refused when referenced."""
+        return self._refuse_empty
+
+    @refuse_empty.setter
+    def refuse_empty(self, value: bool) -> None:
+        if not isinstance(value, bool):
+            raise InvalidInputError(f"refuse_empty must be True or False, got {value!r}")
+        self._refuse_empty = value
+
+    @property
     def max_seconds(self) -> float | None:
         """Optional time bound (s) on finding one solution."""
         return self._max_seconds
@@ -285,7 +128,7 @@ class Resolver:
 
     def _register(
         self,
-        table: dict[str, _Entry],
+        table: dict[str, Entry],
         name: str,
         function: Callable[..., Any],
         priority: float,
@@ -297,7 +140,7 @@ class Resolver:
         unknown = kinds - DESIGNATOR_CLASSES.keys()
         if unknown:
             raise UnknownNameError("designator kind", sorted(unknown)[0], DESIGNATOR_CLASSES)
-        table[name] = _Entry(name, function, float(priority), kinds)
+        table[name] = Entry(name, function, float(priority), kinds)
 
     def register_generator(
         self,
@@ -322,7 +165,7 @@ class Resolver:
         """
         self._register(self._validators, name, validator, priority, kinds)
 
-    def _entry(self, name: str) -> _Entry:
+    def _entry(self, name: str) -> Entry:
         entry = self._generators.get(name) or self._validators.get(name)
         if entry is None:
             raise UnknownNameError(
@@ -353,28 +196,39 @@ class Resolver:
         return [e.name for e in self._active(self._validators, kind)]
 
     @staticmethod
-    def _active(table: dict[str, _Entry], kind: str) -> list[_Entry]:
+    def _active(table: dict[str, Entry], kind: str) -> list[Entry]:
         entries = [e for e in table.values() if e.enabled and kind in e.kinds]
         return sorted(entries, key=lambda e: e.priority)  # stable: registration order on ties
 
     # --- keys --------------------------------------------------------------------------------
 
-    def register_keys(self, kind: str, keys: Iterable[str]) -> None:
-        """Declare property keys that designators of ``kind`` may use."""
-        if kind not in self._known_keys:
-            raise UnknownNameError("designator kind", kind, self._known_keys)
-        self._known_keys[kind].update(keys)
+    def register_keys(self, kind: str, keys: Iterable[str], *, single_valued: bool = False) -> None:
+        """Declare property keys that designators of ``kind`` may use.
+
+        ``single_valued``: each key takes one value (repeats of one value allowed); a
+        designator giving one of them different values is refused (see :mod:`.keys`, whose
+        :data:`~.keys.SINGLE_VALUED_KEYS` lists the library's own).
+        """
+        self._keys.declare(kind, keys, single_valued=single_valued)
 
     def known_keys(self, kind: str = "location") -> frozenset[str]:
         """The property keys designators of ``kind`` may use."""
-        return frozenset(self._known_keys.get(kind, ()))
+        return self._keys.known(kind)
+
+    def single_valued_keys(self, kind: str = "location") -> frozenset[str]:
+        """The property keys of ``kind`` that take one value."""
+        return self._keys.single_valued(kind)
 
     def check_keys(self, designator: Designator) -> None:
-        """Raise :class:`UnknownNameError` for a key no rule module declared."""
-        known = self._known_keys.get(designator.kind, set())
-        for key in designator.property_keys():
-            if key not in known:
-                raise UnknownNameError(f"{designator.kind} designator key", key, known)
+        """Check a designator's description before it is resolved.
+
+        Raises:
+            EmptyDescriptionError: it has no properties and :attr:`refuse_empty` is on.
+            UnknownNameError: a key no rule module declared.
+            ConflictingValuesError: a single-valued key has different values (in the
+                designator or a designator nested in it); the message names the key.
+        """
+        self._keys.check(designator, refuse_empty=self._refuse_empty)
 
     # --- designators -------------------------------------------------------------------------
 

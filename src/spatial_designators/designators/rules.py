@@ -20,7 +20,7 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
-from ..logic import RuleBase, Substitution, to_term, unify, walk
+from ..logic import RuleBase, Substitution, Symbol, Var, unify, walk
 from ..pose import Pose
 from .designator import Designator
 from .verdicts import Verdict
@@ -91,13 +91,26 @@ def _is_number(v: Any) -> bool:
 
 
 def _desig_prop(rb: RuleBase, args: tuple[Any, ...], subst: Substitution) -> Iterator[Substitution]:
+    """``(desig-prop ?d (KEY ?value))``: a bound KEY reads only that key's properties."""
     if len(args) != 2:
         return
     designator = walk(args[0], subst)
     if not isinstance(designator, Designator):
         return
-    for key, value in designator.properties:
-        s = unify(args[1], (to_term(key), to_term(value)), subst)
+    pattern = walk(args[1], subst)
+    key: str | None = None
+    if type(pattern) is tuple:
+        if len(pattern) != 2:
+            return
+        head = walk(pattern[0], subst)
+        if type(head) is Symbol:
+            key = head.name
+        elif not isinstance(head, Var):
+            return  # keys are symbols: nothing else matches
+    elif not isinstance(pattern, Var):
+        return
+    for term in designator.property_terms(key):
+        s = unify(pattern, term, subst)
         if s is not None:
             yield s
 

@@ -8,6 +8,9 @@ Argument rules: where a built-in cannot proceed with an unbound argument (``<``,
 list, ``length`` with neither argument bound...) or with one of the wrong kind (``<`` on a
 symbol), it raises :class:`~.errors.BuiltinArgumentError` rather than failing quietly. A list
 argument bound to a non-list makes ``member``, ``length`` and ``append`` fail.
+
+Size rule: ``length`` and ``append`` never build a list longer than the rule base's
+``max_list_length`` (:class:`~.errors.ListLengthError`); ``equal`` compares at any depth.
 """
 
 from __future__ import annotations
@@ -16,7 +19,8 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..errors import HostCallError, SpatialDesignatorError
-from .errors import BuiltinArgumentError
+from .compare import terms_equal
+from .errors import BuiltinArgumentError, ListLengthError
 from .substitution import Substitution, walk
 from .terms import Symbol, Term, Var, to_python, to_term
 from .unify import is_ground, substitute, unify
@@ -38,11 +42,8 @@ def _not_unifiable(rb: RuleBase, args: Args, s: Substitution) -> Substitution | 
 def _equal(rb: RuleBase, args: Args, s: Substitution) -> Substitution | None:
     a, b = substitute(args[0], s), substitute(args[1], s)
     if is_ground(a, s) and is_ground(b, s):
-        try:
-            same = bool(a == b)  # Python equality: 1 equals 1.0 here, unlike in unification
-        except Exception:
-            same = False
-        return s if same else None
+        # Python equality (1 equals 1.0 here, unlike in unification), at any depth.
+        return s if terms_equal(a, b) else None
     return unify(a, b, s)
 
 
@@ -100,6 +101,8 @@ def _length(rb: RuleBase, args: Args, s: Substitution) -> Substitution | None:
     if not isinstance(items, Var):
         return None
     if type(n) is int and n >= 0:
+        if n > rb.max_list_length:
+            raise ListLengthError(rb.max_list_length, n, (Symbol("length"), items, n))
         return s.bind(items, tuple(rb.fresh_var("?E") for _ in range(n)))
     raise BuiltinArgumentError(
         "length", (items, substitute(n, s)), "a bound list or a non-negative int length"
@@ -109,6 +112,9 @@ def _length(rb: RuleBase, args: Args, s: Substitution) -> Substitution | None:
 def _append(rb: RuleBase, args: Args, s: Substitution) -> Iterator[Substitution | None]:
     a, b, c = (walk(x, s) for x in args)
     if type(a) is tuple and type(b) is tuple:
+        if len(a) + len(b) > rb.max_list_length:  # repeated doubling would eat memory
+            goal = (Symbol("append"), *args)  # as written: printing the lists would be slow
+            raise ListLengthError(rb.max_list_length, len(a) + len(b), goal)
         yield unify(c, a + b, s)
     elif type(c) is tuple:
         if type(a) is tuple or type(b) is tuple:

@@ -78,6 +78,80 @@ class SolveDepthError(LogicError):
         super().__init__(message)
 
 
+class ResourceLimitError(LogicError):
+    """A query went past one of the rule base's resource limits.
+
+    The limits bound the work and memory of one query (see :class:`~.rulebase.RuleBase`);
+    raising one is never a quiet failure of the query.
+
+    Attributes:
+        limit_name: The limit's keyword, e.g. ``"max_steps"`` or ``"max_list_length"``.
+        limit: Its value.
+        goal: The goal being proved when it was reached (``None`` if unknown).
+    """
+
+    def __init__(
+        self, limit_name: str, limit: int, message: str, goal: object = None, hint: str = ""
+    ) -> None:
+        self.limit_name = limit_name
+        self.limit = limit
+        self.goal = goal
+        where = f" while proving {to_text(goal)[:200]}" if goal is not None else ""
+        hint = hint or f"RuleBase({limit_name}=...) changes the limit"
+        super().__init__(f"{message}{where}; {hint}")
+
+
+class StepLimitError(ResourceLimitError):
+    """A query took more inference steps than its budget (``max_steps``).
+
+    One step is one goal taken from the continuation (a clause call, a built-in, a control
+    construct); left recursion such as ``(<- (nat ?n) (nat ?m) ...)`` ends here.
+    """
+
+    def __init__(self, max_steps: int, goal: object = None) -> None:
+        super().__init__(
+            "max_steps",
+            max_steps,
+            f"query exceeded its budget of {max_steps} steps",
+            goal,
+            hint="RuleBase(max_steps=...) or query(..., max_steps=...) changes the budget",
+        )
+
+
+class ListLengthError(ResourceLimitError):
+    """A built-in would build a list longer than ``max_list_length`` items.
+
+    Raised by ``length`` with an unbound list and a larger length, and by ``findall``,
+    ``bagof`` and ``setof`` when their goal has more solutions than that.
+
+    Attributes:
+        length: The length asked for, or the count reached.
+    """
+
+    def __init__(self, max_list_length: int, length: int, goal: object = None) -> None:
+        self.length = length
+        super().__init__(
+            "max_list_length",
+            max_list_length,
+            f"a list of {length} items is longer than the limit of {max_list_length}",
+            goal,
+        )
+
+
+class TermDepthError(ResourceLimitError):
+    """Comparing terms reached Python's recursion limit (an opaque atom's ``==`` recursed).
+
+    The engine's own comparison, unification and copying of terms are iterative and accept any
+    nesting depth; this is raised instead of answering "different" when a comparison cannot be
+    completed.
+    """
+
+    def __init__(self, message: str, limit: int, goal: object = None) -> None:
+        super().__init__(
+            "recursion_limit", limit, message, goal, hint="the term is too deep to compare"
+        )
+
+
 class UnknownFunctionError(LogicError, UnknownNameError):
     """``py-fun`` or ``py-pred`` names a callable that was never registered."""
 

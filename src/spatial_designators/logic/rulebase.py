@@ -19,6 +19,14 @@ from .unify import substitute
 DEFAULT_MAX_DEPTH = 100_000
 """Default proof depth limit (clause bodies nested in calls); a 10,000-step recursion fits."""
 
+DEFAULT_MAX_STEPS = 10_000_000
+"""Default inference budget of one query (goals taken, over all its solutions): tens of
+seconds of solving; resolving a whole table setting takes a few thousand per query."""
+
+DEFAULT_MAX_LIST_LENGTH = 1_000_000
+"""Default longest list ``length``, ``append``, ``findall``, ``bagof`` and ``setof`` build
+(about 100 MB of fresh variables for ``length``)."""
+
 GOAL_CACHE_SIZE = 512
 """How many query texts a rule base keeps read (queries repeat during resolution)."""
 
@@ -37,18 +45,42 @@ class RuleBase:
     Args:
         max_depth: Proof depth past which solving raises
             :class:`~.errors.SolveDepthError` (an endless recursion ends there).
+        max_steps: Inference steps one query may take, over all its solutions (one step is
+            one goal proved or tried), past which it raises :class:`~.errors.StepLimitError`;
+            :meth:`solve` and :meth:`query` can give a query its own budget. Bounds time where
+            the depth does not (left recursion, endless backtracking).
+        max_list_length: Longest list the built-ins build (``length`` with an unbound list,
+            ``append``, the results of ``findall``/``bagof``/``setof``), past which they raise
+            :class:`~.errors.ListLengthError`. Bounds memory.
     """
 
-    def __init__(self, *, max_depth: int = DEFAULT_MAX_DEPTH) -> None:
-        if type(max_depth) is not int or max_depth < 1:
-            raise InvalidInputError(f"max_depth must be a positive int, got {max_depth!r}")
+    def __init__(
+        self,
+        *,
+        max_depth: int = DEFAULT_MAX_DEPTH,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        max_list_length: int = DEFAULT_MAX_LIST_LENGTH,
+    ) -> None:
+        for name, value in (
+            ("max_depth", max_depth),
+            ("max_steps", max_steps),
+            ("max_list_length", max_list_length),
+        ):
+            _check_limit(name, value)
         self._entries: dict[str, tuple] = {
             name: (CONTROL, spec, None) for name, spec in CONTROL_ARITY.items()
         }
         self._functions: dict[str, Callable[..., Any]] = {}
         self._goal_cache: dict[str, Term] = {}  # query text -> term (terms are immutable)
         self._counter = itertools.count(1)
-        self._machine = Machine(self, self._entries, max_depth, self._counter)
+        self._machine = Machine(
+            self,
+            self._entries,
+            max_depth,
+            self._counter,
+            max_steps=max_steps,
+            max_list_length=max_list_length,
+        )
         for name, handler, arity, deterministic in BUILTINS:
             self.define(name, handler, arity=arity, deterministic=deterministic)
         for name, fn in DEFAULT_FUNCTIONS:
@@ -58,6 +90,16 @@ class RuleBase:
     def max_depth(self) -> int:
         """The proof depth limit."""
         return self._machine.max_depth
+
+    @property
+    def max_steps(self) -> int:
+        """The default inference budget of one query (steps)."""
+        return self._machine.max_steps
+
+    @property
+    def max_list_length(self) -> int:
+        """The longest list the built-ins build (items)."""
+        return self._machine.max_list_length
 
     # --- clauses ---------------------------------------------------------------------------
 
@@ -202,20 +244,33 @@ class RuleBase:
 
     # --- solving ---------------------------------------------------------------------------
 
-    def solve(self, goal: str | Term, subst: Substitution | None = None) -> Iterator[Substitution]:
+    def solve(
+        self,
+        goal: str | Term,
+        subst: Substitution | None = None,
+        *,
+        max_steps: int | None = None,
+    ) -> Iterator[Substitution]:
         """Return a lazy iterator over the substitutions that prove ``goal``.
 
         ``goal`` is a term or text; ``subst`` (default: empty) is what the goal starts from.
-        Each solution extends it. A cut in ``goal`` cuts only within this call.
+        Each solution extends it. A cut in ``goal`` cuts only within this call. ``max_steps``
+        (default: the rule base's) is this query's inference budget.
         """
         term = self._goal(goal)
         start = Substitution() if subst is None else subst
         if not isinstance(start, Substitution):
             raise InvalidInputError(f"subst must be a Substitution, got {type(start).__name__}")
-        return self._machine.run(term, start)
+        if max_steps is not None:
+            _check_limit("max_steps", max_steps)
+        return self._machine.run(term, start, max_steps)
 
     def query(
-        self, goal: str | Term, bindings: Mapping[str, object] | None = None
+        self,
+        goal: str | Term,
+        bindings: Mapping[str, object] | None = None,
+        *,
+        max_steps: int | None = None,
     ) -> Iterator[dict[str, object]]:
         """Return a lazy iterator of solutions of ``goal`` as dicts of Python values.
 
@@ -225,7 +280,10 @@ class RuleBase:
         :class:`~.terms.Var`). ``bindings`` pre-binds variables by name, e.g.
         ``{"?d": designator}``; values are converted by :func:`~.terms.to_term` (``str`` becomes
         a symbol). The goal is read and checked now; solving starts at the first ``next()``.
+        ``max_steps`` (default: the rule base's) is this query's inference budget.
         """
+        if max_steps is not None:
+            _check_limit("max_steps", max_steps)
         term = self._goal(goal)
         start = Substitution()
         for key, value in (bindings or {}).items():
@@ -233,7 +291,7 @@ class RuleBase:
                 raise InvalidInputError(f"binding names must look like '?x', got {key!r}")
             start = start.bind(Var(key), to_term(value))
         variables = term_variables(term)
-        return self._answers(term, start, variables)
+        return self._answers(term, start, variables, max_steps)
 
     def _goal(self, goal: str | Term) -> Term:
         """Read goal text (remembering the last :data:`GOAL_CACHE_SIZE` texts) or pass a term."""
@@ -248,13 +306,22 @@ class RuleBase:
         return term
 
     def _answers(
-        self, term: Term, start: Substitution, variables: list[Var]
+        self, term: Term, start: Substitution, variables: list[Var], max_steps: int | None
     ) -> Iterator[dict[str, object]]:
-        for s in self._machine.run(term, start):
+        for s in self._machine.run(term, start, max_steps):
             yield {v.name: to_python(substitute(v, s)) for v in variables}
 
     def first(
-        self, goal: str | Term, bindings: Mapping[str, object] | None = None
+        self,
+        goal: str | Term,
+        bindings: Mapping[str, object] | None = None,
+        *,
+        max_steps: int | None = None,
     ) -> dict[str, object] | None:
         """Return the first solution of :meth:`query`, or ``None`` when there is none."""
-        return next(self.query(goal, bindings), None)
+        return next(self.query(goal, bindings, max_steps=max_steps), None)
+
+
+def _check_limit(name: str, value: object) -> None:
+    if type(value) is not int or value < 1:
+        raise InvalidInputError(f"{name} must be a positive int, got {value!r}")

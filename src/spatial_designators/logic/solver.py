@@ -23,6 +23,11 @@ goals run through ``call`` or a variable, get a barrier of their own: a cut ther
 Depth: each clause body is one level deeper than its call; past ``max_depth`` a
 :class:`~.errors.SolveDepthError` is raised. Python's stack is used only by host predicates
 that call the solver again.
+
+Budget: a run takes at most ``max_steps`` goals from the continuation (past it a
+:class:`~.errors.StepLimitError`), and a ``findall``/``bagof``/``setof`` collects at most
+``max_list_length`` solutions (:class:`~.errors.ListLengthError`): time and memory are bounded
+even where the depth is not (left recursion, a goal with endless solutions).
 """
 
 from __future__ import annotations
@@ -33,7 +38,14 @@ from typing import Any
 
 from ..errors import HostCallError, SpatialDesignatorError, UnknownPredicateError
 from .clauses import UNSET, Build, Predicate, Slot, index_key, instantiate, unify_head
-from .errors import BuiltinArgumentError, InvalidClauseError, SolveDepthError
+from .compare import unique_terms
+from .errors import (
+    BuiltinArgumentError,
+    InvalidClauseError,
+    ListLengthError,
+    SolveDepthError,
+    StepLimitError,
+)
 from .reader import to_text
 from .substitution import Substitution, walk
 from .terms import Symbol, Term, Var
@@ -75,11 +87,22 @@ _S_NOT, _S_AND = Symbol("not"), Symbol("and")
 class Machine:
     """Runs goals against a predicate table. One machine per rule base; runs are independent."""
 
-    def __init__(self, owner: Any, entries: dict[str, tuple], max_depth: int, counter: Any):
+    def __init__(
+        self,
+        owner: Any,
+        entries: dict[str, tuple],
+        max_depth: int,
+        counter: Any,
+        *,
+        max_steps: int,
+        max_list_length: int,
+    ):
         self.owner = owner
         self.entries = entries
         self.max_depth = max_depth
         self.counter = counter
+        self.max_steps = max_steps
+        self.max_list_length = max_list_length
 
     def host_error(self, kind: str, name: str, args: tuple, error: Exception) -> Exception:
         """Wrap an exception raised by host code (a registered callable, a host predicate)."""
@@ -155,13 +178,22 @@ class Machine:
             raise BuiltinArgumentError("call", (g,), "a goal, not an unbound variable")
         raise InvalidClauseError(f"goal {to_text(substitute(g, s))} is not callable", g)
 
-    def run(self, goal: Term, subst: Substitution) -> Iterator[Substitution]:
-        """Yield the solutions of ``goal`` under ``subst``, lazily, depth first."""
+    def run(
+        self, goal: Term, subst: Substitution, max_steps: int | None = None
+    ) -> Iterator[Substitution]:
+        """Yield the solutions of ``goal`` under ``subst``, lazily, depth first.
+
+        At most ``max_steps`` goals (default: the machine's) are taken from the continuation
+        over the whole run, every solution included; one more raises
+        :class:`~.errors.StepLimitError`.
+        """
         entries = self.entries
         owner = self.owner
         cps: list[tuple] = []
         cont: Any = (goal, 0, 0, None)
         s = subst
+        budget = self.max_steps if max_steps is None else max_steps
+        steps = 0
         while True:
             ok = True
             if cont is None:
@@ -169,6 +201,9 @@ class Machine:
                 ok = False
             else:
                 goal, depth, barrier, cont = cont
+                steps += 1
+                if steps > budget:
+                    raise StepLimitError(budget, goal)
                 if type(goal) is not tuple:
                     if type(goal) is Symbol:
                         goal = (goal,)
@@ -243,7 +278,10 @@ class Machine:
                 elif head is _DISABLE:
                     goal[1][0] = False
                 elif head is _COLLECT:
-                    goal[1].append(substitute(goal[2], s))
+                    acc = goal[1]
+                    if len(acc) >= self.max_list_length:
+                        raise ListLengthError(self.max_list_length, len(acc) + 1, goal[3])
+                    acc.append(substitute(goal[2], s))
                     ok = False
                 else:
                     raise InvalidClauseError(f"goal {to_text(goal)} is not callable", goal)
@@ -331,7 +369,8 @@ class Machine:
         # FINDALL, BAGOF, SETOF
         acc: list[Term] = []
         cps.append((CP_COLLECT, acc, goal, s, cont, code))
-        return (goal[2], depth, height + 1, ((_COLLECT, acc, goal[1]), depth, height + 1, None))
+        collect = (_COLLECT, acc, goal[1], goal)
+        return (goal[2], depth, height + 1, (collect, depth, height + 1, None))
 
     def collected(self, cp: tuple) -> tuple[Substitution, Any] | None:
         """Finish a ``findall``/``bagof``/``setof`` once its goal has no more solutions."""
@@ -339,11 +378,7 @@ class Machine:
         if code != FINDALL and not acc:
             return None
         if code == SETOF:
-            unique: list[Term] = []
-            for x in acc:
-                if not any(_same(x, y) for y in unique):
-                    unique.append(x)
-            acc = unique
+            acc = unique_terms(acc)
         s2 = unify(goal[3], tuple(acc), s0)
         return None if s2 is None else (s2, c0)
 
@@ -370,11 +405,3 @@ class Machine:
         except Exception as e:
             raise self.host_error("host predicate", name, goal[1:], e) from e
         return None
-
-
-def _same(a: Term, b: Term) -> bool:
-    """Term equality for ``setof``; an ``==`` that raises (numpy arrays) means different."""
-    try:
-        return a is b or bool(a == b)
-    except Exception:
-        return False

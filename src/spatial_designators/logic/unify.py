@@ -7,14 +7,16 @@
   variable, so ``?x = (f ?x)`` substitutes to ``(f ?x)``.
 * Atoms unify when they are equal *and of the same kind*: ``1`` and ``1.0`` do not unify, nor do
   ``1`` and ``True``, nor the symbol ``a`` and the string ``"a"``. Opaque objects unify when
-  they are the same object or compare equal with ``==`` (a comparison that raises or does not
-  give a plain truth value counts as different).
+  they are the same object or compare equal with ``==`` (a comparison that raises counts as
+  different, except one that reaches Python's recursion limit: that raises
+  :class:`~.errors.TermDepthError`).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+from .compare import leaf_equal
 from .substitution import Substitution, deref, walk
 from .terms import FreshVar, Symbol, Term, Var
 
@@ -22,18 +24,6 @@ __all__ = ["atoms_equal", "is_ground", "substitute", "unify", "walk"]
 
 _TERM_ATOMS = frozenset({Symbol, int, float, str, bool})
 _STRUCTURED = frozenset({tuple, Var, FreshVar})  # item types substitute must look into
-
-
-def _opaque_equal(a: Any, b: Any) -> bool:
-    try:
-        result = a == b
-        if result is True or result is False:
-            return result
-        if result is NotImplemented:
-            return False
-        return bool(result)
-    except Exception:  # an array compared element-wise, a broken __eq__: not the same atom
-        return False
 
 
 def atoms_equal(a: Term, b: Term) -> bool:
@@ -47,7 +37,7 @@ def atoms_equal(a: Term, b: Term) -> bool:
         return True
     if type(b) in _TERM_ATOMS:
         return ta is bool and type(b) is bool and a == b
-    return _opaque_equal(a, b)
+    return leaf_equal(a, b)
 
 
 def _bind_vars(a: Term, b: Term, s: Substitution) -> Substitution | None:
