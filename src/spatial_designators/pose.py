@@ -3,6 +3,13 @@
 Conventions: metres and radians; ROS REP-103 frames (x forward, y left, z up); quaternions as
 ``(x, y, z, w)`` like pybullet. A :class:`Pose` is a frozen value: position in metres and a unit
 quaternion, both expressed in the frame the caller names (``pose_in_world``, ``pose_in_surface``).
+
+Numbers are checked where they enter: every coordinate must be finite and at most
+:data:`MAX_COORDINATE_M` in magnitude, every angle finite, and a quaternion finite and not all
+zero. Anything else (NaN, infinity, an integer too large for a float, ``(0, 0, 0, 0)``) raises
+:class:`~spatial_designators.errors.InvalidInputError`. Quaternions of any finite non-zero
+magnitude are normalised robustly (scaled by their largest component first), so
+``(1e200, 0, 0, 0)`` and ``(1e-200, 0, 0, 0)`` both give ``(1, 0, 0, 0)``.
 """
 
 from __future__ import annotations
@@ -21,32 +28,90 @@ Vector3 = tuple[float, float, float]
 IDENTITY_QUATERNION: Quaternion = (0.0, 0.0, 0.0, 1.0)
 
 
+MAX_COORDINATE_M = 1.0e6
+"""The largest coordinate magnitude of a pose's position, m (1000 km: far beyond any
+building, small enough that squares and products of coordinates stay finite)."""
+
+
+def _shown(value: object, limit: int = 80) -> str:
+    """``repr(value)``, shortened to about ``limit`` characters (a 400-digit integer is noise)."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 20]}...{text[-12:]}"
+
+
 def _finite_tuple(values: Sequence[float], n: int, what: str) -> tuple[float, ...]:
     try:
         out = tuple(float(v) for v in values)
-    except (TypeError, ValueError) as e:
-        raise InvalidInputError(f"{what} must be {n} numbers, got {values!r}") from e
+    except (TypeError, ValueError, OverflowError) as e:
+        raise InvalidInputError(f"{what} must be {n} finite numbers, got {_shown(values)}") from e
     if len(out) != n:
-        raise InvalidInputError(f"{what} must be {n} numbers, got {len(out)}: {values!r}")
+        raise InvalidInputError(f"{what} must be {n} numbers, got {len(out)}: {_shown(values)}")
     if not all(math.isfinite(v) for v in out):
-        raise InvalidInputError(f"{what} must be finite, got {values!r}")
+        raise InvalidInputError(f"{what} must be finite, got {_shown(values)}")
     return out
 
 
+def _coordinates(values: Sequence[float], what: str) -> Vector3:
+    """``values`` as 3 finite floats of magnitude at most :data:`MAX_COORDINATE_M`, m."""
+    out = _finite_tuple(values, 3, what)
+    if any(abs(v) > MAX_COORDINATE_M for v in out):
+        raise InvalidInputError(
+            f"{what} coordinates must be within +-{MAX_COORDINATE_M:g} m, got {_shown(values)}"
+        )
+    return (out[0], out[1], out[2])
+
+
+def finite_angle(value: float, what: str = "angle") -> float:
+    """Return ``value`` (radians) as a float; :class:`InvalidInputError` unless finite."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError, OverflowError) as e:
+        raise InvalidInputError(f"{what} must be a finite number (rad), got {_shown(value)}") from e
+    if not math.isfinite(v):
+        raise InvalidInputError(f"{what} must be finite (rad), got {_shown(value)}")
+    return v
+
+
+def _unit(values: tuple[float, ...], what: str, kind: str) -> tuple[float, ...]:
+    """Normalise a finite vector robustly: scale by its largest magnitude, then by its norm."""
+    scale = max(abs(v) for v in values)
+    if scale == 0.0:
+        raise InvalidInputError(f"{what} must be a non-zero {kind}, got {_shown(values)}")
+    scaled = [v / scale for v in values]  # largest entry +-1: the norm is in [1, 2]
+    norm = math.sqrt(sum(v * v for v in scaled))
+    return tuple(v / norm for v in scaled)
+
+
+def normalized_quaternion(q: Sequence[float]) -> Quaternion:
+    """Return ``q`` ``(x, y, z, w)`` scaled to unit length.
+
+    Raises:
+        InvalidInputError: ``q`` is not 4 finite numbers, or all four are zero.
+    """
+    x, y, z, w = _unit(_finite_tuple(q, 4, "orientation"), "orientation", "quaternion")
+    return (x, y, z, w)
+
+
 def quaternion_from_yaw(yaw_rad: float) -> Quaternion:
-    """Return the unit quaternion ``(x, y, z, w)`` of a rotation by ``yaw_rad`` about +z."""
-    half = 0.5 * float(yaw_rad)
+    """Return the unit quaternion ``(x, y, z, w)`` of a rotation by ``yaw_rad`` about +z.
+
+    Raises:
+        InvalidInputError: ``yaw_rad`` is not a finite number.
+    """
+    half = 0.5 * finite_angle(yaw_rad, "yaw_rad")
     return (0.0, 0.0, math.sin(half), math.cos(half))
 
 
 def quaternion_from_axis_angle(axis: Sequence[float], angle_rad: float) -> Quaternion:
-    """Return the unit quaternion of a rotation by ``angle_rad`` about ``axis`` (any length)."""
-    a = np.asarray(_finite_tuple(axis, 3, "axis"))
-    norm = float(np.linalg.norm(a))
-    if norm == 0.0:
-        raise InvalidInputError("rotation axis must be non-zero")
-    s = math.sin(0.5 * angle_rad) / norm
-    return (float(a[0] * s), float(a[1] * s), float(a[2] * s), math.cos(0.5 * angle_rad))
+    """Return the unit quaternion of a rotation by ``angle_rad`` about ``axis`` (any length).
+
+    Raises:
+        InvalidInputError: a non-finite axis or angle, or a zero axis.
+    """
+    a = _unit(_finite_tuple(axis, 3, "axis"), "rotation axis", "vector")
+    half = 0.5 * finite_angle(angle_rad, "angle_rad")
+    s = math.sin(half)
+    return (a[0] * s, a[1] * s, a[2] * s, math.cos(half))
 
 
 def yaw_from_quaternion(q: Sequence[float]) -> float:
@@ -123,24 +188,28 @@ class Pose:
     """A rigid transform: ``position`` in metres and unit ``orientation`` quaternion (x, y, z, w).
 
     The frame is the one the caller's variable name says (``pose_in_world``). The quaternion is
-    normalised on construction; non-finite values raise :class:`InvalidInputError`.
+    normalised on construction (any finite non-zero magnitude, see :func:`normalized_quaternion`).
+
+    Raises:
+        InvalidInputError: a coordinate that is not finite or exceeds :data:`MAX_COORDINATE_M`
+            in magnitude; a quaternion that is not finite or is all zeros.
     """
 
     position: Vector3 = (0.0, 0.0, 0.0)
     orientation: Quaternion = IDENTITY_QUATERNION
 
     def __post_init__(self) -> None:
-        position = _finite_tuple(self.position, 3, "position")
-        q = _finite_tuple(self.orientation, 4, "orientation")
-        norm = math.sqrt(sum(v * v for v in q))
-        if norm < 1e-9:
-            raise InvalidInputError(f"orientation must be a non-zero quaternion, got {q!r}")
+        position = _coordinates(self.position, "position")
         object.__setattr__(self, "position", position)
-        object.__setattr__(self, "orientation", tuple(v / norm for v in q))
+        object.__setattr__(self, "orientation", normalized_quaternion(self.orientation))
 
     @classmethod
     def from_xyz_yaw(cls, x: float, y: float, z: float = 0.0, yaw_rad: float = 0.0) -> Pose:
-        """Build a pose from a position (m) and a rotation ``yaw_rad`` about +z."""
+        """Build a pose from a position (m) and a rotation ``yaw_rad`` about +z.
+
+        Raises:
+            InvalidInputError: a non-finite or too large coordinate, a non-finite yaw.
+        """
         return cls((x, y, z), quaternion_from_yaw(yaw_rad))
 
     @classmethod

@@ -44,6 +44,19 @@ def test_orientation_is_normalised():
     assert Pose((0, 0, 0), (0, 0, 2, 0)).orientation == (0, 0, 1, 0)
 
 
+@given(
+    st.tuples(finite, finite, finite, finite).filter(lambda q: max(map(abs, q)) > 1e-3),
+    st.integers(-1000, 1000),
+)
+def test_normalisation_ignores_the_scale(q, exponent):
+    """A quaternion and any finite multiple of it (by 2**k: exact) give the same unit one."""
+    scaled = tuple(math.ldexp(v, exponent) for v in q)
+    if not all(math.isfinite(v) for v in scaled):
+        return
+    unit = Pose((0, 0, 0), q).orientation
+    assert Pose((0, 0, 0), scaled).orientation == pytest.approx(unit, abs=1e-15)
+
+
 @given(finite, finite, finite, angles, finite, finite, angles)
 def test_compose_and_inverse(x, y, z, yaw, x2, y2, yaw2):
     a = Pose.from_xyz_yaw(x, y, z, yaw)

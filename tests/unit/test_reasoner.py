@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import threading
+
 import pytest
 
 from spatial_designators import DesignatorResolutionError, SpatialReasoner, describe
@@ -103,3 +105,42 @@ def test_a_surface_too_small_is_a_resolution_error(tmp_path):
             r.resolve("((on stool_surface) (for plate-1))")
         # without a placed object the default 0.1 m object fits: the stool is its support
         assert r.resolve("((on stool_surface))").solutions[0].support == "stool_surface"
+
+
+def test_a_per_call_seed_fixes_the_result_and_spares_the_shared_generator(world):
+    """``resolve(..., seed=s)`` depends only on s; the reasoner's own draws are not advanced."""
+    d = "((on kitchen_island_surface) (for cup-1))"
+    a, b = SpatialReasoner(world, seed=1), SpatialReasoner(world, seed=2)
+    a.resolve(d, n=3)  # a's shared generator has moved on, b's has not
+    assert a.resolve(d, n=3, seed=11).solutions == b.resolve(d, n=3, seed=11).solutions
+    assert a.resolve(d, n=3, seed=11).solutions != a.resolve(d, n=3, seed=12).solutions
+    fresh = SpatialReasoner(world, seed=2)
+    assert b.resolve(d, n=3).solutions == fresh.resolve(d, n=3).solutions
+
+
+def _free_for_another_thread(lock) -> bool:
+    """Whether another thread could take ``lock`` right now (it takes and releases it)."""
+    free = []
+
+    def attempt():
+        got = lock.acquire(blocking=False)
+        if got:
+            lock.release()
+        free.append(got)
+
+    thread = threading.Thread(target=attempt)
+    thread.start()
+    thread.join()
+    return free[0]
+
+
+def test_resolve_holds_the_world_lock(world):
+    """A validator runs inside the world's lock: other threads cannot change the world then."""
+    r = SpatialReasoner(world)
+    free = []
+    r.resolver.register_validator(
+        "probe-lock", lambda d, c: free.append(_free_for_another_thread(world.lock)) or True, 0
+    )
+    r.resolve("((on kitchen_island_surface) (for cup-1))")
+    assert free and not any(free)
+    assert _free_for_another_thread(world.lock)

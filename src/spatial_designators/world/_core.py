@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import os
 import tempfile
+import threading
 import weakref
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -31,6 +32,7 @@ from .bodies import BaseFrame, Client, link_names, load_urdf_file, set_base_pose
 from .collisions import BodyEntry
 from .errors import DuplicateNameError, WorldClosedError
 from .geometry import Aabb, OrientedBox, lowest_z, transform_points
+from .interrupts import atomic, synchronized
 from .object_types import ObjectTypeRegistry, default_kitchen_path
 from .semantic_map import SemanticMap, Surface
 from .snapshot import Book, EnvironmentRecord, ObjectRecord, WorldSnapshot
@@ -71,7 +73,7 @@ def _check_name(name: object, kind: str) -> str:
 def _finite(value: object, what: str) -> float:
     try:
         v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError) as e:
+    except (TypeError, ValueError, OverflowError) as e:
         raise InvalidInputError(f"{what} must be a number, got {value!r}") from e
     if not math.isfinite(v):
         raise InvalidInputError(f"{what} must be finite, got {value!r}")
@@ -79,7 +81,13 @@ def _finite(value: object, what: str) -> float:
 
 
 class WorldCore:
-    """Client lifecycle, environments, surfaces and household objects of a :class:`World`."""
+    """Client lifecycle, environments, surfaces and household objects of a :class:`World`.
+
+    Thread safety: every public method runs holding :attr:`lock`, a re-entrant lock, so
+    threads sharing a world take turns and never see a probe (a robot moved to test a base
+    pose) half-done. Methods that change the world in several steps also defer Ctrl-C until
+    they are complete (:mod:`.interrupts`).
+    """
 
     def __init__(
         self, *, object_types: ObjectTypeRegistry | None = None, visual_shapes: bool = True
@@ -92,6 +100,7 @@ class WorldCore:
             visual_shapes: Load visual shapes (needed for camera images; loading without them
                 is about twice as fast).
         """
+        self._lock = threading.RLock()
         self._client = Client()
         self._finalizer = weakref.finalize(self, self._client.close)
         self.object_types = object_types or ObjectTypeRegistry.with_builtin_types()
@@ -112,12 +121,23 @@ class WorldCore:
         return not self._client.connected
 
     @property
+    def lock(self) -> threading.RLock:
+        """The world's re-entrant lock; hold it to make several calls one step for other threads.
+
+        Every public method takes it; so does :meth:`SpatialReasoner.resolve
+        <spatial_designators.SpatialReasoner.resolve>` for a whole resolution. Hold it around
+        raw pybullet queries made through :attr:`client_id` from several threads.
+        """
+        return self._lock
+
+    @property
     def client_id(self) -> int:
         """The pybullet ``physicsClientId`` of this world (for read-only pybullet queries)."""
         if not self._client.connected:
             raise WorldClosedError("the world is closed")
         return self._client.id
 
+    @synchronized
     def close(self) -> None:
         """Release the pybullet client and temporary files (idempotent)."""
         self._finalizer()
@@ -146,6 +166,7 @@ class WorldCore:
 
     # --- environments and surfaces ---------------------------------------------------------
 
+    @atomic
     def add_environment(
         self,
         urdf: str | os.PathLike[str] | SemanticMap = "kitchen",
@@ -193,6 +214,7 @@ class WorldCore:
         book.bodies[body] = BodyEntry("environment", env_name, link_names(cid, body))
         return semantic_map
 
+    @synchronized
     def environment(self, name: str) -> SemanticMap:
         """Return the semantic map of environment ``name``."""
         self._check_open()
@@ -202,12 +224,14 @@ class WorldCore:
         return record.semantic_map
 
     @property
+    @synchronized
     def environments(self) -> tuple[str, ...]:
         """Names of the loaded environments."""
         self._check_open()
         return tuple(self._book.environments)
 
     @property
+    @synchronized
     def surfaces(self) -> Mapping[str, Surface]:
         """All support surfaces of all environments, by link name."""
         self._check_open()
@@ -216,6 +240,7 @@ class WorldCore:
             out.update(record.semantic_map.surfaces)
         return MappingProxyType(out)
 
+    @synchronized
     def surface(self, name: str) -> Surface:
         """Return the surface called ``name``; :class:`UnknownNameError` lists the known ones."""
         surfaces = self.surfaces
@@ -223,6 +248,7 @@ class WorldCore:
             raise UnknownNameError("surface", name, surfaces)
         return surfaces[name]
 
+    @synchronized
     def surface_below(self, x: float, y: float) -> Surface | None:
         """Return the highest surface whose rectangle contains world (x, y), m, or None."""
         best: Surface | None = None
@@ -234,6 +260,7 @@ class WorldCore:
 
     # --- household objects -----------------------------------------------------------------
 
+    @synchronized
     def resting_pose(
         self,
         type_or_name: str,
@@ -275,7 +302,7 @@ class WorldCore:
             return where
         try:
             values = [float(v) for v in where]
-        except (TypeError, ValueError) as e:
+        except (TypeError, ValueError, OverflowError) as e:
             raise InvalidInputError(f"pose must be a Pose, [x, y] or [x, y, z]: {where!r}") from e
         if len(values) == 2:
             return self.resting_pose(object_type, values[0], values[1], yaw_rad, surface)
@@ -283,6 +310,7 @@ class WorldCore:
             return Pose.from_xyz_yaw(*values, yaw_rad=_finite(yaw_rad, "yaw_rad"))
         raise InvalidInputError(f"position must have 2 or 3 coordinates, got {where!r}")
 
+    @atomic
     def add_object(
         self,
         name: str,
@@ -377,6 +405,7 @@ class WorldCore:
             raise UnknownNameError("object", name, self._book.objects)
         return record
 
+    @synchronized
     def object(self, name: str) -> WorldObject:
         """Return the object called ``name`` as it is now."""
         record = self._record(name)
@@ -393,20 +422,24 @@ class WorldCore:
         )
 
     @property
+    @synchronized
     def object_names(self) -> tuple[str, ...]:
         """Names of the household objects, in the order they were added."""
         self._check_open()
         return tuple(self._book.objects)
 
+    @synchronized
     def object_pose(self, name: str) -> Pose:
         """World pose of the object's frame."""
         self._record(name)
         return self._book.poses[name]
 
+    @synchronized
     def object_type(self, name: str) -> str:
         """Type name of the object."""
         return self._record(name).type
 
+    @atomic
     def remove_object(self, name: str) -> None:
         """Remove an object (detaching it first if held)."""
         record = self._record(name)

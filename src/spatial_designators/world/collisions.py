@@ -156,6 +156,32 @@ def narrow_phase(
             out.append(closest_contact(part, entry, other_link, points, penetration_tolerance_m))
 
 
+def parts_contacts(
+    client: int,
+    parts: Iterable[tuple[int, int, str]],
+    bodies: Mapping[int, BodyEntry],
+    skip: Iterable[int],
+    penetration_tolerance_m: float,
+    touch_distance_m: float,
+) -> list[Contact]:
+    """The contacts of several parts, each ``(body, link, part name)`` (:func:`narrow_phase`)."""
+    skip = frozenset(skip)
+    out: list[Contact] = []
+    for body, link, part in parts:
+        narrow_phase(
+            client,
+            body,
+            link,
+            part,
+            bodies,
+            skip,
+            penetration_tolerance_m,
+            touch_distance_m,
+            out,
+        )
+    return out
+
+
 def closest_contact(
     part: str,
     entry: BodyEntry,

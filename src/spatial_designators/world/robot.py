@@ -48,8 +48,17 @@ class JointInfo:
     child_link: str
 
     def check(self, value: float) -> float:
-        """Return ``value`` as a float if finite and within the limits (1e-9 slack)."""
-        v = float(value)
+        """Return ``value`` as a float if finite and within the limits (1e-9 slack).
+
+        Raises:
+            InvalidInputError: not a number, not finite, or outside the limits.
+        """
+        try:
+            v = float(value)
+        except (TypeError, ValueError, OverflowError) as e:
+            raise InvalidInputError(
+                f"joint '{self.name}': position must be a finite number, got {value!r:.60}"
+            ) from e
         if not math.isfinite(v):
             raise InvalidInputError(f"joint '{self.name}': position must be finite, got {value!r}")
         if not (self.lower - 1e-9 <= v <= self.upper + 1e-9):

@@ -9,14 +9,46 @@ check, and runs :meth:`World.settle` there. The checked world is never touched.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
+
+import numpy as np
+import pybullet
 
 if TYPE_CHECKING:
     from .world import World
 
 #: Displacement under which an object counts as stable, m.
 STABLE_DISPLACEMENT_M = 0.01
+
+
+def simulate_displacements(
+    client: int,
+    bodies: Mapping[str, int],
+    steps: int,
+    time_step_s: float,
+    stop: Callable[[], bool] = lambda: False,
+) -> dict[str, float]:
+    """Step gravity (9.81 m/s^2) ``steps`` times of ``time_step_s``; how far each body moved, m.
+
+    The caller restores the world afterwards (:meth:`World.settle` does); ``stop()`` is asked
+    before each step and ends the simulation early when true (an interrupt is pending).
+    """
+    pybullet.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+    pybullet.setTimeStep(time_step_s, physicsClientId=client)
+    start = {
+        name: pybullet.getBasePositionAndOrientation(body, physicsClientId=client)[0]
+        for name, body in bodies.items()
+    }
+    for _ in range(steps):
+        if stop():
+            break
+        pybullet.stepSimulation(physicsClientId=client)
+    moved = {}
+    for name, body in bodies.items():
+        end = pybullet.getBasePositionAndOrientation(body, physicsClientId=client)[0]
+        moved[name] = float(np.linalg.norm(np.subtract(end, start[name])))
+    return moved
 
 
 class StabilityChecker:
@@ -61,9 +93,13 @@ class StabilityChecker:
     def displacements(
         self, names: Sequence[str] | None = None, duration_s: float = 0.2
     ) -> dict[str, float]:
-        """How far (m) each named object (default: all not held) moves in ``duration_s``."""
-        self._sync()
-        return self._mirror.settle(names, duration_s)
+        """How far (m) each named object (default: all not held) moves in ``duration_s``.
+
+        Thread safety: holds the checked world's lock, then the mirror's, for the whole check.
+        """
+        with self._world.lock, self._mirror.lock:
+            self._sync()
+            return self._mirror.settle(names, duration_s)
 
     def is_stable(self, name: str, duration_s: float = 0.2) -> bool:
         """Whether object ``name`` moves less than 1 cm under gravity."""

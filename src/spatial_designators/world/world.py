@@ -7,6 +7,7 @@ surfaces, objects) the robot, attachments, collision queries, snapshots and copi
 
 from __future__ import annotations
 
+import contextlib
 import weakref
 from collections.abc import Mapping, Sequence
 
@@ -27,9 +28,11 @@ from .collisions import (
 )
 from .errors import StaleSnapshotError
 from .geometry import transform_points
+from .interrupts import atomic, restoring, synchronized
 from .robot import PR2_TORSO_JOINT, RobotModel, robot_urdf
 from .semantic_map import Surface
 from .snapshot import Attachment, WorldSnapshot, _drop_state
+from .stability import simulate_displacements
 
 BaseXYYaw = tuple[float, float, float]
 
@@ -39,10 +42,20 @@ class World(WorldCore):
 
     Several worlds may exist at once; each passes its own ``physicsClientId`` to pybullet.
     After :meth:`close` every operation raises :class:`~.errors.WorldClosedError`.
+
+    Thread safety: a world may be shared by threads. Every public method holds :attr:`lock`
+    (re-entrant), so calls are serialised; the probes (:meth:`robot_collisions`,
+    :meth:`contacts` at a pose, :meth:`settle`) move things and put them back inside one
+    locked step, so no other thread ever sees the robot or an object at a probe pose.
+
+    Interrupts: a probe's clean-up cannot be split by Ctrl-C. ``SIGINT`` is deferred while a
+    method changes the world and while a probe puts it back, and delivered (as
+    :class:`KeyboardInterrupt`) once the world is exactly as before (:mod:`.interrupts`).
     """
 
     # --- moving objects, attachments -------------------------------------------------------
 
+    @atomic
     def move_object(
         self,
         name: str,
@@ -65,6 +78,7 @@ class World(WorldCore):
             self.attach(name, attachment.link)
         return pose
 
+    @atomic
     def attach(self, name: str, robot_link: str) -> None:
         """Fix an object to a robot link at their current relative pose.
 
@@ -77,6 +91,7 @@ class World(WorldCore):
         object_in_link = link_in_world.inverse() @ self._book.poses[record.name]
         self._book.attachments[name] = Attachment(name, robot_link, index, object_in_link)
 
+    @atomic
     def detach(self, name: str) -> None:
         """Release an attached object where it is; :class:`WorldError` if it is not attached."""
         self._record(name)
@@ -84,6 +99,7 @@ class World(WorldCore):
             raise WorldError(f"object '{name}' is not attached")
 
     @property
+    @synchronized
     def attachments(self) -> Mapping[str, str]:
         """Attached object name -> robot link name."""
         self._check_open()
@@ -103,6 +119,7 @@ class World(WorldCore):
 
     # --- the robot ---------------------------------------------------------------------------
 
+    @atomic
     def add_robot(
         self,
         robot_type: str = "pr2",
@@ -152,6 +169,7 @@ class World(WorldCore):
         return robot
 
     @property
+    @synchronized
     def robot(self) -> RobotModel | None:
         """The robot's joint and link tables (names, indices, limits), or None."""
         self._check_open()
@@ -164,6 +182,7 @@ class World(WorldCore):
             raise WorldError("the world has no robot; add one with add_robot()")
         return robot
 
+    @atomic
     def set_robot_base(self, base: BaseXYYaw | Pose) -> None:
         """Put the robot's base frame at ``(x, y, yaw)`` (m, m, rad) on the floor, or a Pose."""
         robot = self._require_robot()
@@ -180,17 +199,20 @@ class World(WorldCore):
         self._follow_links()
 
     @property
+    @synchronized
     def robot_base_pose(self) -> Pose:
         """World pose of the robot's base frame (``base_footprint`` for the PR2)."""
         self._require_robot()
         return self._book.robot_base  # type: ignore[return-value]
 
     @property
+    @synchronized
     def robot_base(self) -> BaseXYYaw:
         """The robot's base as ``(x, y, yaw)``: m, m, rad."""
         pose = self.robot_base_pose
         return (pose.x, pose.y, pose.yaw)
 
+    @atomic
     def set_joint_positions(self, positions: Mapping[str, float]) -> None:
         """Set joints by name (rad or m) in one batched call; attached objects follow.
 
@@ -211,21 +233,25 @@ class World(WorldCore):
         self._book.joints.update(checked)
         self._follow_links()
 
+    @synchronized
     def joint_positions(self) -> dict[str, float]:
         """Positions of all movable joints by name (rad or m)."""
         self._require_robot()
         return dict(self._book.joints)
 
+    @synchronized
     def set_torso_height(self, height_m: float) -> None:
         """Set the PR2 torso (``torso_lift_joint``), m."""
         self.set_joint_positions({PR2_TORSO_JOINT: height_m})
 
     @property
+    @synchronized
     def torso_height_m(self) -> float:
         """Position of the PR2's ``torso_lift_joint``, m."""
         self._require_robot()
         return self._book.joints[PR2_TORSO_JOINT]
 
+    @synchronized
     def robot_link_pose(self, link_name: str) -> Pose:
         """World pose of a robot link's frame (the URDF link frame)."""
         robot = self._require_robot()
@@ -240,6 +266,7 @@ class World(WorldCore):
             self._broadphase_stale = False
         return cid
 
+    @synchronized
     def contacts(
         self,
         name: str,
@@ -253,42 +280,34 @@ class World(WorldCore):
         Args:
             name: The object.
             pose_in_world: Test the object there instead, then put it back: the world is left
-                exactly as it was.
+                exactly as it was (also when interrupted: Ctrl-C waits until it is back).
             penetration_tolerance_m: Overlap depth still counted as touching, m.
             touch_distance_m: Gap still counted as touching, m.
         """
         record = self._record(name)
+        if pose_in_world is not None and not isinstance(pose_in_world, Pose):
+            raise InvalidInputError(f"pose_in_world must be a Pose, got {pose_in_world!r}")
         cid = self._fresh_broadphase()
-        if pose_in_world is not None:
-            if not isinstance(pose_in_world, Pose):
-                raise InvalidInputError(f"pose_in_world must be a Pose, got {pose_in_world!r}")
-            set_base_pose(
-                cid,
-                record.body,
-                record.base_frame,
-                pose_in_world.position,
-                pose_in_world.orientation,
-            )
-        out: list[Contact] = []
-        try:
-            for link in record.link_indices:
-                collisions.narrow_phase(
-                    cid,
-                    record.body,
-                    link,
-                    name,
-                    self._book.bodies,
-                    (),
-                    penetration_tolerance_m,
-                    touch_distance_m,
-                    out,
-                )
-        finally:
+        saved = self._book.poses[name]
+
+        def put_back() -> None:
+            set_base_pose(cid, record.body, record.base_frame, saved.position, saved.orientation)
+
+        with restoring(put_back) if pose_in_world is not None else contextlib.nullcontext():
             if pose_in_world is not None:
-                pose = self._book.poses[name]
-                set_base_pose(cid, record.body, record.base_frame, pose.position, pose.orientation)
+                p, q = pose_in_world.position, pose_in_world.orientation
+                set_base_pose(cid, record.body, record.base_frame, p, q)
+            out = collisions.parts_contacts(
+                cid,
+                [(record.body, i, name) for i in record.link_indices],
+                self._book.bodies,
+                (),
+                penetration_tolerance_m,
+                touch_distance_m,
+            )
         return collisions.report(name, out, penetration_tolerance_m, touch_distance_m)
 
+    @atomic
     def settle(
         self,
         names: Sequence[str] | None = None,
@@ -299,7 +318,8 @@ class World(WorldCore):
 
         A stability check: objects resting properly move less than a few millimetres. Objects
         held by the robot stay put and the robot takes no part (it is moved out of the way for
-        the simulation). The world is restored exactly afterwards.
+        the simulation). The world is restored exactly afterwards, also when interrupted: a
+        Ctrl-C ends the simulation early and is raised once the world is restored.
 
         Args:
             names: The objects to report (default: all that are not held).
@@ -318,27 +338,24 @@ class World(WorldCore):
         records = [self._record(n) for n in names]
         cid = self.client_id
         snap = self.snapshot()
-        try:
+
+        def put_back() -> None:
+            pybullet.setGravity(0.0, 0.0, 0.0, physicsClientId=cid)
+            self.restore(snap)
+
+        with restoring(put_back) as interrupt:
             robot = self._book.robot
             if robot is not None:
                 set_base_pose(cid, robot.body, robot.base_frame, (0.0, 0.0, -1.0e3), (0, 0, 0, 1))
-            pybullet.setGravity(0.0, 0.0, -9.81, physicsClientId=cid)
-            pybullet.setTimeStep(step, physicsClientId=cid)
-            start = {
-                r.name: pybullet.getBasePositionAndOrientation(r.body, physicsClientId=cid)[0]
-                for r in records
-            }
-            for _ in range(max(1, round(duration / step))):
-                pybullet.stepSimulation(physicsClientId=cid)
-            moved = {}
-            for r in records:
-                end = pybullet.getBasePositionAndOrientation(r.body, physicsClientId=cid)[0]
-                moved[r.name] = float(np.linalg.norm(np.subtract(end, start[r.name])))
-        finally:
-            pybullet.setGravity(0.0, 0.0, 0.0, physicsClientId=cid)
-            self.restore(snap)
-        return moved
+            return simulate_displacements(
+                cid,
+                {r.name: r.body for r in records},
+                max(1, round(duration / step)),
+                step,
+                stop=lambda: interrupt.interrupted,  # raised after the restore
+            )
 
+    @synchronized
     def probe_contacts(
         self,
         object_type: str,
@@ -396,6 +413,7 @@ class World(WorldCore):
             cached = self._probes[object_type] = (shape_id, hull)
         return cached
 
+    @synchronized
     def robot_collisions(
         self,
         base: BaseXYYaw | Pose | None = None,
@@ -409,64 +427,49 @@ class World(WorldCore):
         Contacts with the environment and the objects; no self-collisions, nor contacts with
         its own attached objects.
 
-        ``base`` and ``joint_positions`` test the robot so placed, then put it back. Each
-        contact's ``part`` is the robot link (or the attached object) concerned.
+        ``base`` and ``joint_positions`` test the robot so placed, then put it back exactly
+        (base, joints, held objects), also when the query fails or is interrupted: Ctrl-C is
+        deferred until the robot is back. Each contact's ``part`` is the robot link (or the
+        attached object) concerned.
         """
         robot = self._require_robot()
         saved_base, saved_joints = self._book.robot_base, dict(self._book.joints)
         saved_held = {n: self._book.poses[n] for n in self._book.attachments}
-        try:
+        moves = base is not None or bool(joint_positions)
+
+        def put_back() -> None:
+            cid, book = self.client_id, self._book
+            if joint_positions:
+                robot.reset_joints(cid, saved_joints)
+                book.joints = dict(saved_joints)
+            if base is not None:
+                pose = saved_base
+                set_base_pose(cid, robot.body, robot.base_frame, pose.position, pose.orientation)
+                book.robot_base = pose
+            for name, pose in saved_held.items():  # exactly as before, no round-off
+                record = book.objects[name]
+                set_base_pose(cid, record.body, record.base_frame, pose.position, pose.orientation)
+                book.poses[name] = pose
+
+        with restoring(put_back) if moves else contextlib.nullcontext():
             if base is not None:
                 self.set_robot_base(base)
             if joint_positions:
                 self.set_joint_positions(joint_positions)
             cid = self._fresh_broadphase()
             book = self._book
-            held = {book.objects[n].body for n in book.attachments}
-            skip = held | {robot.body}
-            out: list[Contact] = []
-            for link in robot.collision_links:
-                collisions.narrow_phase(
-                    cid,
-                    robot.body,
-                    link,
-                    robot.link_names[link + 1],
-                    book.bodies,
-                    skip,
-                    penetration_tolerance_m,
-                    touch_distance_m,
-                    out,
-                )
-            for name in book.attachments:
-                record = book.objects[name]
-                for link in record.link_indices:
-                    collisions.narrow_phase(
-                        cid,
-                        record.body,
-                        link,
-                        name,
-                        book.bodies,
-                        skip,
-                        penetration_tolerance_m,
-                        touch_distance_m,
-                        out,
-                    )
-        finally:
-            if joint_positions:
-                robot.reset_joints(self.client_id, saved_joints)
-                self._book.joints = saved_joints
-            if base is not None:
-                self.set_robot_base(saved_base)  # type: ignore[arg-type]
-            for name, pose in saved_held.items():  # exactly as before, no round-off
-                record = self._book.objects[name]
-                set_base_pose(
-                    self.client_id, record.body, record.base_frame, pose.position, pose.orientation
-                )
-                self._book.poses[name] = pose
+            held = [book.objects[n] for n in book.attachments]
+            parts = [(robot.body, i, robot.link_names[i + 1]) for i in robot.collision_links]
+            parts += [(r.body, i, r.name) for r in held for i in r.link_indices]
+            skip = {r.body for r in held} | {robot.body}
+            out = collisions.parts_contacts(
+                cid, parts, book.bodies, skip, penetration_tolerance_m, touch_distance_m
+            )
         return collisions.report(robot.name, out, penetration_tolerance_m, touch_distance_m)
 
     # --- snapshots and copies --------------------------------------------------------------
 
+    @atomic
     def snapshot(self) -> WorldSnapshot:
         """Save the whole state (pybullet ``saveState``, a few ms, plus the bookkeeping).
 
@@ -480,6 +483,7 @@ class World(WorldCore):
         self._snapshots.add(snap)
         return snap
 
+    @atomic
     def restore(self, snapshot: WorldSnapshot) -> None:
         """Return to the state of ``snapshot`` (tens of microseconds).
 
@@ -503,6 +507,7 @@ class World(WorldCore):
         self._book = snapshot.book.clone()
         self._broadphase_stale = True
 
+    @synchronized
     def copy(self) -> World:
         """Return an independent world in a new client with the same state.
 
