@@ -25,7 +25,9 @@ def _known_phrase(name: str, known: Iterable[str]) -> str:
     suggestion = closest_names(name, known)
     hint = f"; did you mean '{suggestion[0]}'?" if suggestion else ""
     listed = ", ".join(known[:40]) + (", ..." if len(known) > 40 else "")
-    return f"{hint} known: {listed}" if listed else hint
+    if not listed:
+        return hint
+    return f"{hint} known: {listed}" if hint else f"; known: {listed}"
 
 
 # --- input and syntax ------------------------------------------------------------------------

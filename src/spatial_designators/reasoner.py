@@ -23,7 +23,7 @@ import numpy as np
 from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
 from .errors import DesignatorResolutionError, InvalidInputError, NoCandidatesError
-from .knowledge import Knowledge, knowledge_facts
+from .knowledge import Knowledge, knowledge_facts, knowledge_for_world
 from .pose import Pose
 from .relations.context import RelationContext
 from .relations.rules import install_relation_rules
@@ -117,6 +117,15 @@ class SpatialReasoner:
             the knowledge base's ``costmap_size_m`` / ``costmap_origin_m`` (7 x 7 m at
             (-3.5, -3.5) in the thesis).
 
+    Thread safety: a reasoner (and its world) may be shared by threads. :meth:`resolve` and
+    :meth:`costmap` hold the world's re-entrant lock (:attr:`World.lock
+    <spatial_designators.world.World.lock>`) for the whole call, so concurrent calls run one
+    after the other, each sees a world no other thread changes meanwhile, and the world is
+    unchanged afterwards. Which call draws first from the shared random generator depends on
+    the threads' timing; give each call its own ``seed`` for results that do not. Continue a
+    designator's chain (``next_solution``) from one thread at a time, or inside
+    ``with reasoner.world.lock:``.
+
     Attributes:
         resolver: The underlying resolver: register more generators, validators, rules.
         context: Object and surface queries the rules use.
@@ -143,10 +152,15 @@ class SpatialReasoner:
                 f"knowledge must be a Knowledge (or None), got {type(knowledge).__name__}"
             )
         self.world = world
-        self.knowledge = knowledge if knowledge is not None else Knowledge.default()
+        # types the world declares (scene ``object_types``) get entries from their geometry
+        self.knowledge = knowledge_for_world(
+            knowledge if knowledge is not None else Knowledge.default(), world
+        )
         settings = self.knowledge.settings
         self.resolver = Resolver(
-            rng=seed, max_consecutive_rejections=settings.max_consecutive_rejections
+            rng=seed,
+            max_consecutive_rejections=settings.max_consecutive_rejections,
+            refuse_empty=True,  # a spatial description must say something
         )
         rb = self.resolver.rule_base
         rb.remove_module("costmap-defaults")
@@ -217,22 +231,47 @@ class SpatialReasoner:
         notes = self.notes(designator, pose) if designator is not None else {}
         return Placement(pose, None if surface is None else surface.name, **notes)
 
-    def resolve(self, description: DescriptionLike | LocationDesignator, n: int = 1) -> Resolution:
+    def resolve(
+        self,
+        description: DescriptionLike | LocationDesignator,
+        n: int = 1,
+        *,
+        seed: int | None = None,
+    ) -> Resolution:
         """Resolve and return the first ``n`` distinct solutions of the designator's chain.
 
         A solution equal to an earlier one (random sampling draws with replacement) is skipped;
         after ``10 * n + 200`` such repeats in a row the chain counts as exhausted, so fewer
         than ``n`` solutions may come back. ``n`` is at most :data:`MAX_SOLUTIONS`.
 
+        ``seed`` (an integer >= 0) makes this call draw from its own generator seeded so, and
+        leaves the reasoner's generator untouched: the same call with the same seed gives the
+        same solutions whatever ran before it or runs in other threads. Samplers opened by this
+        call keep drawing from that generator when the chain is continued later.
+
+        Thread safety: holds the world's lock for the whole call (see the class).
+
         Raises:
             DesignatorResolutionError: not even one solution (diagnostics in the message).
-            InvalidInputError: ``n`` is not a whole number in 1..MAX_SOLUTIONS, or the
-                description is malformed.
+            InvalidInputError: ``n`` is not a whole number in 1..MAX_SOLUTIONS, ``seed`` is
+                not None or an integer >= 0, or the description is malformed.
         """
         if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_SOLUTIONS:
             raise InvalidInputError(
                 f"n must be a whole number from 1 to {MAX_SOLUTIONS}, got {n!r}"
             )
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+            raise InvalidInputError(f"seed must be None or an integer >= 0, got {seed!r}")
+        with self.world.lock:
+            shared = self.resolver.rng
+            if seed is not None:
+                self.resolver.rng = np.random.default_rng(seed)
+            try:
+                return self._resolve(description, n)
+            finally:
+                self.resolver.rng = shared
+
+    def _resolve(self, description: DescriptionLike | LocationDesignator, n: int) -> Resolution:
         start = time.perf_counter()
         designator = self._as_designator(description)
         solutions: list[Placement] = []
@@ -259,7 +298,7 @@ class SpatialReasoner:
         )
 
     def costmap(self, description: DescriptionLike | LocationDesignator) -> LocationCostmap:
-        """The merged costmap of a designator.
+        """The merged costmap of a designator (computed holding the world's lock).
 
         Raises:
             DesignatorResolutionError: no rule gives the designator a costmap, or the product
@@ -268,7 +307,8 @@ class SpatialReasoner:
         designator = self._as_designator(description)
         self.resolver.check_keys(designator)
         try:
-            cm = self.resolver.costmaps.computed_costmap(designator)
+            with self.world.lock:
+                cm = self.resolver.costmaps.computed_costmap(designator)
         except NoCandidatesError as e:
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap", notes=[str(e)]

@@ -299,3 +299,20 @@ def test_unknown_names_list_the_alternatives(reasoner):
         reasoner.resolve("((to see))")
     with pytest.raises(UnknownNameError, match="reach, see"):
         reasoner.costmap("((to fly) (obj plate-1))")
+
+
+def test_several_goals_share_the_intersection_of_their_rings():
+    """Reach (0.2-1.0 m) inside see (0.2-3.0 m) gives the reach ring; disjoint rings: no pose."""
+    from spatial_designators.errors import NoCandidatesError
+    from spatial_designators.knowledge import Knowledge
+    from spatial_designators.robot.base_costmap import goals_ring
+
+    settings = Knowledge.default().settings
+    both = goals_ring(settings, ("see", "reach"), (1.0, 2.0))
+    assert (both.min_m, both.max_m) == (0.2, 1.0)
+    assert goals_ring(settings, ("see",), (1.0, 2.0)).max_m == 3.0
+    odd = Knowledge.default().merged_with(
+        {"settings": {"visibility_costmap_size_m": 0.5, "reach_minimal_distance_m": 0.6}}
+    )
+    with pytest.raises(NoCandidatesError, match="do not overlap"):
+        goals_ring(odd.settings, ("see", "reach"), (0.0, 0.0))

@@ -33,6 +33,8 @@ from .generators import make_orientation_generator as make_orientation_generator
 from .generators import yaw_offsets as yaw_offsets
 from .grid import Grid as Grid
 from .morphology import dilate_disc as dilate_disc
+from .outside import OutsideCostmapError as OutsideCostmapError
+from .outside import require_inside as require_inside
 from .render import render_png as render_png
 from .samplers import PrioritySampler as PrioritySampler
 from .samplers import RandomSampler as RandomSampler

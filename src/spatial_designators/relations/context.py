@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ..errors import InvalidInputError, UnknownNameError
 from ..knowledge import Knowledge, ObjectTypeInfo
+from .properties import single
 from .sizes import object_size
 
 if TYPE_CHECKING:
@@ -28,6 +30,18 @@ if TYPE_CHECKING:
     from ..world import Surface, World
 
 _TYPE_SUFFIX = re.compile(r"^(?P<type>.+?)(?:[-_]\d+)$")
+
+
+class UnknownObjectError(UnknownNameError):
+    """A designator names an object the world does not have.
+
+    The message lists the world's objects, or says that it has none.
+    """
+
+    def __init__(self, kind: str, name: object, known: Iterable[str]) -> None:
+        super().__init__(kind, name, known)
+        if not self.known:
+            self.args = (f"{self.args[0]}; the world has no objects",)
 
 
 @dataclass(frozen=True)
@@ -65,8 +79,11 @@ class PlacedInfo:
         type_info: Its knowledge-base entry, or None.
         size_m: Its size for near / far radii, m.
         padding_m: Its padding, m.
-        radius_m: Half the diagonal of its footprint: how far it reaches from its centre, m.
+        radius_m: Half the diagonal of its bounding box: how far it reaches from its centre
+            in any orientation, m (the support footprint uses the true outline instead:
+            :mod:`.footprint`).
         in_world: Whether it exists in the world (then it is moved, never duplicated).
+        extents_xy_m: Its bounding box along its own x and y, m.
     """
 
     name: str | None
@@ -76,6 +93,7 @@ class PlacedInfo:
     padding_m: float
     radius_m: float
     in_world: bool
+    extents_xy_m: tuple[float, float] = (0.0, 0.0)
 
     @property
     def orientation_matters(self) -> bool:
@@ -116,7 +134,7 @@ class RelationContext:
         """The reference object ``name``; it must exist in the world."""
         name = str(name)
         if name not in self.world.object_names:
-            raise UnknownNameError("reference object", name, self.world.object_names)
+            raise UnknownObjectError("reference object", name, self.world.object_names)
         obj = self.world.object(name)
         box = obj.box_in_world
         cx, cy = box.center.position[0], box.center.position[1]
@@ -139,14 +157,35 @@ class RelationContext:
             support=support,
         )
 
+    def reference_on(self, name: object, costmap: object) -> ReferenceInfo:
+        """The reference ``name``, which must also lie on ``costmap``'s grid.
+
+        Raises:
+            UnknownNameError: no such object (the message lists the known ones).
+            OutsideCostmapError: its centre is outside the costmap's extent.
+        """
+        from ..costmaps import LocationCostmap, require_inside
+
+        ref = self.reference(name)
+        if not isinstance(costmap, LocationCostmap):
+            raise InvalidInputError(f"expected a costmap for reference '{ref.name}'")
+        require_inside(costmap.grid, ref.center_xy_in_world, "reference", ref.name)
+        return ref
+
     def placed(self, designator: Designator) -> PlacedInfo:
-        """The placed object of a designator (its ``for`` and ``type`` properties)."""
+        """The placed object of a designator (its ``for`` and ``type`` properties).
+
+        Raises:
+            ConflictingValuesError: two different ``for`` (or ``type``) values.
+        """
         settings = self.knowledge.settings
-        name = designator.get("for")
-        explicit_type = designator.get("type")
+        name = single(designator, "for")
+        explicit_type = single(designator, "type")
         if name is None and explicit_type is None:
             s = settings.default_placed_size_m
-            return PlacedInfo(None, None, None, s, settings.default_placed_padding_m, s / 2, False)
+            return PlacedInfo(
+                None, None, None, s, settings.default_placed_padding_m, s / 2, False, (s, s)
+            )
         if name is not None and not isinstance(name, str):
             raise InvalidInputError(f"(for {name!r}): expected an object name")
         in_world = name is not None and name in self.world.object_names
@@ -166,6 +205,7 @@ class RelationContext:
             padding_m=info.padding_m,
             radius_m=0.5 * math.hypot(ex, ey),
             in_world=in_world,
+            extents_xy_m=(ex, ey),
         )
 
     def _extents(self, type_name: str, info: ObjectTypeInfo) -> tuple[float, float]:

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..designators import LocationDesignator
 from ..errors import InvalidInputError
-from ..knowledge import Knowledge
+from ..knowledge import Knowledge, knowledge_for_world
 from .context import RelationContext
 from .geometry import directional_field
 from .rules_directional import DIRECTIONS, field_frame
@@ -52,7 +52,8 @@ def describe(
     """
     if a == b:
         raise InvalidInputError(f"describe: '{a}' cannot be related to itself")
-    ctx = RelationContext(world, knowledge if knowledge is not None else Knowledge.default())
+    base = knowledge if knowledge is not None else Knowledge.default()
+    ctx = RelationContext(world, knowledge_for_world(base, world))
     props: list[tuple[str, object]] = [("for", a)]
     if viewpoint is not None:
         props.append(("viewpoint", viewpoint))

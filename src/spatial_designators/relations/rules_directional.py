@@ -22,6 +22,7 @@ from ..costmaps import FunctionCost
 from ..errors import InvalidInputError
 from .context import RelationContext
 from .geometry import closest_edge, directional_field, relation_axis
+from .properties import single
 from .viewpoint import viewpoint_axis
 
 if TYPE_CHECKING:
@@ -37,7 +38,7 @@ RULES = """
     (desig-prop ?d (?relation ?ref))
     (member ?relation (left-of right-of in-front-of behind))
     (costmap ?cm)
-    (costmap-add-function ?_ (directional-field ?relation ?ref ?d) ?cm))
+    (costmap-add-function ?_ (directional-field ?relation ?ref ?d ?cm) ?cm))
 """
 
 
@@ -64,7 +65,7 @@ def field_frame(
 ) -> tuple[tuple[float, float], float, str, str]:
     """``(ref_xy, frame_yaw, axis, predicate)`` of a directional relation."""
     ref = ctx.reference(ref_name)
-    viewpoint = designator.get("viewpoint")
+    viewpoint = single(designator, "viewpoint")
     if viewpoint is not None:
         frame_yaw, axis, predicate = viewpoint_axis(
             relation, viewer_xy(ctx, viewpoint), ref.center_xy_in_world
@@ -80,10 +81,16 @@ def field_frame(
 
 
 def field(
-    ctx: RelationContext, relation: str, ref_name: str, designator: Designator
+    ctx: RelationContext, relation: str, ref_name: str, designator: Designator, costmap: object
 ) -> FunctionCost:
-    """The directional field of ``(relation ref_name)`` as a cost function."""
-    if designator.get("for") == ref_name:
+    """The directional field of ``(relation ref_name)`` as a cost function.
+
+    Raises:
+        OutsideCostmapError: the reference lies off ``costmap``'s grid (the field would put
+            its best cells at the map's border).
+    """
+    ctx.reference_on(ref_name, costmap)
+    if single(designator, "for") == ref_name:
         raise InvalidInputError(f"({relation} {ref_name}) relates '{ref_name}' to itself")
     ref_xy, yaw, axis, predicate = field_frame(ctx, relation, ref_name, designator)
     threshold = ctx.knowledge.settings.directional_field_threshold
@@ -97,6 +104,6 @@ def field(
 def install(resolver: Resolver, ctx: RelationContext) -> None:
     """Register the factories and clauses of this module."""
     rb = resolver.rule_base
-    rb.register("directional-field", lambda r, ref, d: field(ctx, r, ref, d))
+    rb.register("directional-field", lambda r, ref, d, cm: field(ctx, r, ref, d, cm))
     rb.add(RULES, module=MODULE)
     resolver.register_keys("location", (*DIRECTIONS, "viewpoint"))

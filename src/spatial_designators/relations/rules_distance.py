@@ -5,7 +5,8 @@ two objects side by side with their paddings) and width ``(s_R + s_F) / 2 * k_ne
 gaussian (sigma from the knowledge base, 1 m in the thesis) that prefers the closer cells.
 ``far-from``: the annulus that leaves room for one more copy of the bigger object between
 them, width factor ``k_far`` (0.5 in the thesis), no gaussian. Distances are measured from the
-centre of the reference's bounding box.
+centre of the reference's bounding box, which must lie on the costmap (else
+:class:`~spatial_designators.costmaps.OutsideCostmapError`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import TYPE_CHECKING
 from ..costmaps import GaussianCost, RangeCost
 from ..errors import InvalidInputError
 from .context import RelationContext
+from .properties import single
 from .sizes import RadiusRange, far_radii, near_radii
 
 if TYPE_CHECKING:
@@ -29,14 +31,14 @@ RULES = """
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (near ?ref))
     (costmap ?cm)
-    (costmap-add-function ?_ (distance-ring near outer ?ref ?d) ?cm)
-    (costmap-add-function ?_ (distance-ring near inner ?ref ?d) ?cm)
-    (costmap-add-function ?_ (near-preference ?ref ?d) ?cm))
+    (costmap-add-function ?_ (distance-ring near outer ?ref ?d ?cm) ?cm)
+    (costmap-add-function ?_ (distance-ring near inner ?ref ?d ?cm) ?cm)
+    (costmap-add-function ?_ (near-preference ?ref ?d ?cm) ?cm))
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (far-from ?ref))
     (costmap ?cm)
-    (costmap-add-function ?_ (distance-ring far-from outer ?ref ?d) ?cm)
-    (costmap-add-function ?_ (distance-ring far-from inner ?ref ?d) ?cm))
+    (costmap-add-function ?_ (distance-ring far-from outer ?ref ?d ?cm) ?cm)
+    (costmap-add-function ?_ (distance-ring far-from inner ?ref ?d ?cm) ?cm))
 """
 
 
@@ -44,7 +46,7 @@ def radii(
     ctx: RelationContext, relation: str, ref_name: str, designator: Designator
 ) -> RadiusRange:
     """The annulus radii (m) of ``(relation ref_name)`` for the designator's placed object."""
-    if designator.get("for") == ref_name:
+    if single(designator, "for") == ref_name:
         raise InvalidInputError(f"({relation} {ref_name}) relates '{ref_name}' to itself")
     ref = ctx.reference(ref_name)
     placed = ctx.placed(designator)
@@ -57,11 +59,20 @@ def radii(
 
 
 def ring(
-    ctx: RelationContext, relation: str, side: str, ref_name: str, designator: Designator
+    ctx: RelationContext,
+    relation: str,
+    side: str,
+    ref_name: str,
+    designator: Designator,
+    costmap: object,
 ) -> RangeCost:
-    """The outer disc (``d <= r_max``) or the inner hole (``d > r_min``) of the annulus."""
+    """The outer disc (``d <= r_max``) or the inner hole (``d > r_min``) of the annulus.
+
+    Raises:
+        OutsideCostmapError: the reference lies off ``costmap``'s grid.
+    """
+    centre = ctx.reference_on(ref_name, costmap).center_xy_in_world
     r = radii(ctx, relation, ref_name, designator)
-    centre = ctx.reference(ref_name).center_xy_in_world
     if side == "outer":
         return RangeCost(centre, r.max_m, name=f"{relation}-max-{ref_name}", score=RANGE_SCORE)
     return RangeCost(
@@ -69,9 +80,11 @@ def ring(
     )
 
 
-def preference(ctx: RelationContext, ref_name: str, designator: Designator) -> GaussianCost:
-    """The near gaussian around the reference."""
-    centre = ctx.reference(ref_name).center_xy_in_world
+def preference(
+    ctx: RelationContext, ref_name: str, designator: Designator, costmap: object
+) -> GaussianCost:
+    """The near gaussian around the reference (which must lie on ``costmap``'s grid)."""
+    centre = ctx.reference_on(ref_name, costmap).center_xy_in_world
     sigma = ctx.knowledge.settings.near_gaussian_sigma_m
     return GaussianCost.isotropic(
         centre, sigma, name=f"near-gauss-{ref_name}", score=GAUSSIAN_SCORE
@@ -81,7 +94,7 @@ def preference(ctx: RelationContext, ref_name: str, designator: Designator) -> G
 def install(resolver: Resolver, ctx: RelationContext) -> None:
     """Register the factories and clauses of this module."""
     rb = resolver.rule_base
-    rb.register("distance-ring", lambda rel, side, ref, d: ring(ctx, rel, side, ref, d))
-    rb.register("near-preference", lambda ref, d: preference(ctx, ref, d))
+    rb.register("distance-ring", lambda rel, side, ref, d, cm: ring(ctx, rel, side, ref, d, cm))
+    rb.register("near-preference", lambda ref, d, cm: preference(ctx, ref, d, cm))
     rb.add(RULES, module=MODULE)
     resolver.register_keys("location", ("near", "far-from"))

@@ -7,9 +7,10 @@ towards its left).
 Also the support of every relation: ``(left-of plate-1)`` and friends add the footprint and the
 height of the surface ``plate-1`` stands on (the same function by name, so an explicit
 ``(on ...)`` of that surface is not counted twice); a reference on the floor gives the floor's
-height, unless an ``(on SURFACE)`` says where the object goes. The footprint is shrunk by the placed
-object's footprint radius (half its diagonal), so it fits in any orientation; the height puts
-the object's lowest point on the surface top (its frame z from its geometry).
+height, unless an ``(on SURFACE)`` says where the object goes. The rectangle keeps the placed
+object's true footprint on the surface (:mod:`.footprint`: the disc of a round object, the
+oriented outline of any other at the yaws the designator tries); the height puts the object's
+lowest point on the surface top (its frame z from its geometry).
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ from ..costmaps import FunctionCost, OrientedBoxCost, constant_height_generator
 from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
 from ..logic import RuleBase, Substitution, Symbol, unify, walk
 from .context import RelationContext
+from .footprint import allowed_frame_box, placed_footprint, placed_yaws
+from .properties import single
 
 if TYPE_CHECKING:
     from ..designators import Designator, Resolver
@@ -62,21 +65,30 @@ RULES = """
 
 
 def footprint(ctx: RelationContext, surface_name: str, designator: Designator) -> OrientedBoxCost:
-    """The surface rectangle shrunk by the placed object's radius (1 inside, 0 outside)."""
+    """Where the placed object's frame keeps its whole footprint on the surface (1, else 0).
+
+    The true footprint (:mod:`.footprint`): a disc for round objects, the oriented outline at
+    every yaw the designator tries for the others.
+    """
     surface = ctx.surface(surface_name)
     placed = ctx.placed(designator)
-    hx = surface.size_xy_m[0] / 2.0 - placed.radius_m
-    hy = surface.size_xy_m[1] / 2.0 - placed.radius_m
-    if hx <= 0.0 or hy <= 0.0:
+    shape = placed_footprint(ctx, placed)
+    box = allowed_frame_box(surface, shape, placed_yaws(ctx, designator, surface))
+    if box.empty:
         what = placed.type or "the placed object"
+        outline = (
+            f"radius {shape.radius_m:.3f} m"
+            if shape.is_round
+            else f"{placed.extents_xy_m[0]:.3f} x {placed.extents_xy_m[1]:.3f} m"
+        )
         raise NoCandidatesError(
             f"surface '{surface.name}' ({surface.size_xy_m[0]:.3f} x {surface.size_xy_m[1]:.3f} m)"
-            f" is too small for {what} (footprint radius {placed.radius_m:.3f} m)"
+            f" is too small for {what} (footprint {outline})"
         )
     return OrientedBoxCost(
-        surface.center_xy_in_world,
-        surface.yaw_rad,
-        (hx, hy),
+        box.centre_xy_in_world,
+        box.yaw_rad,
+        box.half_size_xy_m,
         name=f"on-{surface.name}",
         score=FOOTPRINT_SCORE,
     )
@@ -89,7 +101,7 @@ def side(ctx: RelationContext, side_name: str, designator: Designator) -> Functi
     """1 on the ``side_name`` half of the ``(on SURFACE)`` surface (its own frame), else 0."""
     if side_name not in SIDES:
         raise UnknownNameError("side", side_name, SIDES)
-    surface_name = designator.get("on")
+    surface_name = single(designator, "on")
     if surface_name is None:
         raise InvalidInputError(f"(side {side_name}) needs (on SURFACE)")
     surface = ctx.surface(surface_name)

@@ -22,6 +22,7 @@ from ..pose import Quaternion, normalize_angle, quaternion_from_yaw
 from .context import RelationContext
 from .geometry import closest_edge
 from .orientation import edge_yaw
+from .properties import single
 from .rules_directional import viewer_xy
 
 if TYPE_CHECKING:
@@ -52,23 +53,30 @@ def _sampled(ctx: RelationContext, base_yaw: float) -> list[Quaternion]:
     return [quaternion_from_yaw(normalize_angle(base_yaw + d)) for d in offsets]
 
 
+def reference_base_yaw(ctx: RelationContext, ref_name: str, designator: Designator) -> float:
+    """The world yaw (rad) an oriented object placed relative to ``ref_name`` is aligned with.
+
+    The yaw of the support edge closest to the reference, the viewer's line of sight with
+    ``(viewpoint V)``, or 0 for a reference on no support. The samples are offsets about it.
+    """
+    ref = ctx.reference(ref_name)
+    viewpoint = single(designator, "viewpoint")
+    if viewpoint is not None:
+        vx, vy = viewer_xy(ctx, viewpoint)
+        rx, ry = ref.center_xy_in_world
+        return math.atan2(ry - vy, rx - vx)  # the viewer's line of sight
+    if ref.support is not None:
+        s = ref.support
+        edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
+        return s.yaw_rad + edge_yaw(edge)
+    return 0.0
+
+
 def reference_aligned(
     ctx: RelationContext, ref_name: str, designator: Designator
 ) -> OrientationGenerator:
     """Yaws aligned with the support edge closest to the reference (same for every cell)."""
-    ref = ctx.reference(ref_name)
-    viewpoint = designator.get("viewpoint")
-    if viewpoint is not None:
-        vx, vy = viewer_xy(ctx, viewpoint)
-        rx, ry = ref.center_xy_in_world
-        base = math.atan2(ry - vy, rx - vx)  # the viewer's line of sight
-    elif ref.support is not None:
-        s = ref.support
-        edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
-        base = s.yaw_rad + edge_yaw(edge)
-    else:
-        base = 0.0
-    orientations = _sampled(ctx, base)
+    orientations = _sampled(ctx, reference_base_yaw(ctx, ref_name, designator))
 
     def generate(x_m: float, y_m: float, previous: list[Quaternion]) -> list[Quaternion]:
         return previous if previous else list(orientations)

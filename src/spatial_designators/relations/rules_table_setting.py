@@ -17,6 +17,7 @@ import numpy as np
 from ..costmaps import FunctionCost
 from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
 from .context import RelationContext
+from .properties import single
 from .slots import slot_points, support_points_to_world
 
 if TYPE_CHECKING:
@@ -42,7 +43,7 @@ RULES = """
 
 def object_count(designator: Designator) -> int:
     """The designator's ``(object-count N)``, validated (1 <= N <= 10,000)."""
-    n = designator.get("object-count")
+    n = single(designator, "object-count")
     if n is None:
         raise InvalidInputError("(context table-setting) needs (object-count N)")
     if isinstance(n, bool) or not isinstance(n, numbers.Integral):
@@ -54,7 +55,7 @@ def object_count(designator: Designator) -> int:
 
 def slots_in_world(ctx: RelationContext, designator: Designator) -> tuple[np.ndarray, float]:
     """The slot points ``(N, 2)`` in the world (m) and the disc radius (m)."""
-    surface_name = designator.get("on")
+    surface_name = single(designator, "on")
     if surface_name is None:
         raise InvalidInputError("(context table-setting) needs (on SURFACE)")
     surface = ctx.surface(surface_name)
@@ -81,7 +82,7 @@ def slots_in_world(ctx: RelationContext, designator: Designator) -> tuple[np.nda
 
 def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:
     """The slot cost function of a table-setting designator."""
-    context = designator.get("context")
+    context = single(designator, "context")
     if context not in CONTEXTS:
         raise UnknownNameError("context", context, CONTEXTS)
     points, radius = slots_in_world(ctx, designator)

@@ -47,8 +47,10 @@ from ..costmaps import (
     angle_to_point_generator,
     constant_height_generator,
 )
+from ..errors import NoCandidatesError
 
 if TYPE_CHECKING:
+    from ..knowledge.model import GlobalSettings
     from ..world import World
 
 FLOOR_CLEARANCE_M = 0.02
@@ -89,6 +91,36 @@ class BaseRing:
     def facing_yaw(self, x_m: float, y_m: float) -> float:
         """The yaw (rad) of a base at ``(x_m, y_m)`` looking at the centre."""
         return math.atan2(self.centre_xy_m[1] - y_m, self.centre_xy_m[0] - x_m)
+
+
+def goals_ring(
+    settings: GlobalSettings, goals: Sequence[str], centre_xy_m: tuple[float, float]
+) -> BaseRing:
+    """The base ring of a robot designator's goals around ``centre_xy_m`` (m).
+
+    One goal: its ring (reach: ``reach_minimal_distance_m`` to ``in_reach_distance_m``,
+    padding ``manipulation_padding_m``; see: up to ``visibility_costmap_size_m``, padding
+    ``costmap_padding_m``). Several goals: the intersection of their rings (concentric, so an
+    annulus) and the largest padding.
+
+    Raises:
+        NoCandidatesError: the goals' rings do not overlap (a knowledge base that puts the
+            reach ring beyond the see ring).
+    """
+    s = settings
+    rings = {
+        "reach": (s.in_reach_distance_m, s.reach_minimal_distance_m, s.manipulation_padding_m),
+        "see": (s.visibility_costmap_size_m, s.reach_minimal_distance_m, s.costmap_padding_m),
+    }
+    chosen = [rings[goal] for goal in goals]
+    max_m = min(r[0] for r in chosen)
+    min_m = max(r[1] for r in chosen)
+    if min_m > max_m:
+        raise NoCandidatesError(
+            f"the base rings of the goals {', '.join(goals)} do not overlap "
+            f"(from {min_m:g} m to {max_m:g} m)"
+        )
+    return BaseRing(centre_xy_m, max_m, min_m, max(r[2] for r in chosen))
 
 
 def furniture_boxes_xy(world: World) -> list[np.ndarray]:

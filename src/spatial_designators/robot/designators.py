@@ -7,7 +7,13 @@ Designators (keys ``to``, ``obj``, ``pose``, ``arm``):
   and cutlery, side grasp for cups), or ``P``: 6D when ``P`` is ``((x y z) (qx qy qz qw))``,
   the position only when it is ``(x y z)``. ``(arm left|right)`` restricts the arm;
 * ``((to see) (obj NAME))``, ``((to see) (pose P))``: base poses from which the head camera
-  sees the target (:mod:`.visibility`, at least half of the rays unoccluded).
+  sees the target (:mod:`.visibility`, at least half of the rays unoccluded);
+* ``((to see) (to reach) (obj NAME))``: several goals, one base pose that serves them all.
+  Its ring is the intersection of the goals' rings (the reach ring, 0.2-1.0 m, inside the see
+  ring, 0.2-3.0 m; the larger padding) and the validators of every goal run on each
+  candidate. An unknown goal is an :class:`~spatial_designators.errors.UnknownNameError`
+  listing the known ones; a target off the costmap is an
+  :class:`~spatial_designators.costmaps.OutsideCostmapError`.
 
 Their costmap is :mod:`.base_costmap` (ring, free floor, gaussian, facing yaws, z 0), sampled
 at random (weighted, from the resolver's seeded generator: varied candidates, so one blocked
@@ -19,9 +25,9 @@ spot does not stall the search). Validators, cheapest first:
 * ``robot-arm-reach-bound`` (5.5, reach): some arm's shoulder-to-wrist bound admits the grasp
   (microseconds; spares the collision checks of the many far candidates);
 * ``robot-base-collision`` (6): the robot there, arms tucked, penetrates nothing;
-* ``robot-reach`` (7): IK finds a collision-free arm configuration (:mod:`.reachability`);
-  the solution carries ``base``, ``arm`` and ``joint_positions``;
-* ``robot-visibility`` (7): the target is visible; the solution carries ``base``.
+* ``robot-visibility`` (6.5, see): the target is visible; the solution carries ``base``;
+* ``robot-reach`` (7, reach): IK finds a collision-free arm configuration
+  (:mod:`.reachability`); the solution carries ``base``, ``arm`` and ``joint_positions``.
 
 ``(reachable-by pr2)`` on a put-down designator (any placement with ``for``, e.g.
 ``((right-of plate-1) (near plate-1) (for fork-1) (reachable-by pr2))``) adds the validator
@@ -44,13 +50,13 @@ import math
 import weakref
 from typing import TYPE_CHECKING, Any
 
-from ..costmaps import CostFunction, LocationCostmap, Workspace
+from ..costmaps import CostFunction, LocationCostmap, Workspace, require_inside
 from ..costmaps import angle_to_point_generator as _facing
 from ..costmaps import constant_height_generator as _height
 from ..designators import Verdict
 from ..errors import InvalidInputError, NoCandidatesError
 from ..pose import Pose, normalize_angle
-from .base_costmap import BaseRing, FloorOccupancy, base_costmap, base_functions
+from .base_costmap import BaseRing, FloorOccupancy, base_costmap, base_functions, goals_ring
 from .targets import NoRobotError as NoRobotError
 from .targets import (
     RobotTarget,
@@ -192,18 +198,23 @@ class RobotReasoning:
         """The arms a designator allows: ``(arm left|right)`` or both."""
         return designator_arms(designator)
 
+    def wants(self, designator: Designator, goal: str) -> bool:
+        """Whether ``designator`` is a robot designator with the goal ``(to GOAL)``."""
+        return self.is_robot_designator(designator) and goal in self.target(designator).goals
+
     def ring(self, designator: Designator) -> BaseRing:
-        """The base-position annulus of a robot designator (see :mod:`.base_costmap`)."""
+        """The base-position annulus of a robot designator (see :mod:`.base_costmap`).
+
+        With several goals: the intersection of their rings (concentric, so an annulus) and
+        the largest padding.
+
+        Raises:
+            NoCandidatesError: the goals' rings do not overlap (a knowledge base that makes
+                the reach ring lie beyond the see ring).
+        """
         target = self.target(designator)
-        s = self.reasoner.knowledge.settings
         centre = (target.point_in_world[0], target.point_in_world[1])
-        if target.goal == "reach":
-            return BaseRing(
-                centre, s.in_reach_distance_m, s.reach_minimal_distance_m, s.manipulation_padding_m
-            )
-        return BaseRing(
-            centre, s.visibility_costmap_size_m, s.reach_minimal_distance_m, s.costmap_padding_m
-        )
+        return goals_ring(self.reasoner.knowledge.settings, target.goals, centre)
 
     # --- costmap factories -------------------------------------------------------------------
 
@@ -211,6 +222,10 @@ class RobotReasoning:
         """One of the base costmap's functions (``outer``, ``inner``, ``floor``, ``preference``)."""
         if not isinstance(cm, LocationCostmap) or which not in _FUNCTION_INDEX:
             raise InvalidInputError(f"robot-base-function: bad arguments {which!r}, {cm!r}")
+        target = self.target(designator)
+        x, y, z = target.point_in_world
+        label = target.name if target.name is not None else f"({x:g} {y:g} {z:g})"
+        require_inside(cm.grid, (x, y), "robot target", label)
         return base_functions(self.ring(designator), cm.grid, self.occupancy)[
             _FUNCTION_INDEX[which]
         ]
@@ -267,13 +282,13 @@ class RobotReasoning:
 
     def validate_reach_bound(self, designator: Designator, candidate: Any) -> Verdict:
         """``to reach``: some arm's reach bound admits the target (microseconds)."""
-        if designator.get("to") != "reach" or not isinstance(candidate, Pose):
+        if not isinstance(candidate, Pose) or not self.wants(designator, "reach"):
             return Verdict.UNKNOWN
         return Verdict.ACCEPT if self._arm_candidates(designator, candidate) else Verdict.REJECT
 
     def validate_reach(self, designator: Designator, candidate: Any) -> Verdict:
         """``to reach``: an arm reaches the target collision-free; annotates base/arm/joints."""
-        if designator.get("to") != "reach" or not isinstance(candidate, Pose):
+        if not isinstance(candidate, Pose) or not self.wants(designator, "reach"):
             return Verdict.UNKNOWN
         target = self.target(designator)
         base = (candidate.x, candidate.y, candidate.yaw)
@@ -290,7 +305,7 @@ class RobotReasoning:
 
     def validate_visibility(self, designator: Designator, candidate: Any) -> Verdict:
         """``to see``: the head camera sees the target; annotates the base pose."""
-        if designator.get("to") != "see" or not isinstance(candidate, Pose):
+        if not isinstance(candidate, Pose) or not self.wants(designator, "see"):
             return Verdict.UNKNOWN
         from .visibility import ViewTarget
 
@@ -427,7 +442,7 @@ def install_robot_reasoning(reasoner: SpatialReasoner) -> RobotReasoning:
     resolver.register_validator("robot-location-geometry", robot.validate_geometry, priority=5)
     resolver.register_validator("robot-arm-reach-bound", robot.validate_reach_bound, priority=5.5)
     resolver.register_validator("robot-base-collision", robot.validate_base, priority=6)
+    resolver.register_validator("robot-visibility", robot.validate_visibility, priority=6.5)
     resolver.register_validator("robot-reach", robot.validate_reach, priority=7)
-    resolver.register_validator("robot-visibility", robot.validate_visibility, priority=7)
     resolver.register_validator("reachable-by", robot.validate_reachable_by, priority=8)
     return robot

@@ -1,7 +1,11 @@
 """What a robot designator or a put-down asks the robot to reach or see, from its properties.
 
-* :func:`parse_target`: ``(to GOAL)`` with ``(obj NAME)`` (or an object designator whose
-  grounding is a name) or ``(pose P)`` as a :class:`RobotTarget` (world frame, metres);
+* :func:`parse_target`: every ``(to GOAL)`` (reach, see, or both: one base pose for all) with
+  ``(obj NAME)`` (or an object designator whose grounding is a name) or ``(pose P)`` as a
+  :class:`RobotTarget` (world frame, metres). ``obj``, ``pose``, ``arm`` and ``reachable-by``
+  take one value each: different values of one key are refused
+  (:class:`~spatial_designators.relations.properties.ConflictingValuesError`), and so is a
+  designator with both ``obj`` and ``pose``;
 * :func:`reach_target_function` / :func:`put_down_target_function`: where each arm's tool
   frame goes (:mod:`.grasps`), as a function of the arm and the base pose;
 * :func:`reachability_robot`: whether a placement designator is checked for reachability.
@@ -15,6 +19,8 @@ from typing import TYPE_CHECKING
 from ..designators import Designator
 from ..errors import InvalidInputError, UnknownNameError
 from ..pose import Pose
+from ..relations.context import UnknownObjectError
+from ..relations.properties import distinct_values, single
 from .grasps import grasp_pose, tool_pose_for_held_object
 from .reachability import ToolTarget
 from .typing import GOALS, Goal
@@ -49,14 +55,15 @@ class RobotTarget:
     """The target of a robot designator.
 
     Attributes:
-        goal: ``"reach"`` or ``"see"``.
+        goals: What the base pose must allow, in description order: ``"reach"``, ``"see"``
+            or both.
         name: The object's name for ``(obj NAME)``, else None.
         point_in_world: The object's bounding-box centre or the pose's position, m.
         box_in_world: The object's bounding box, or None for a pose.
         tool_pose_in_world: For ``(pose ((x y z) (qx qy qz qw)))``: the tool pose to reach.
     """
 
-    goal: Goal
+    goals: tuple[Goal, ...]
     name: str | None
     point_in_world: tuple[float, float, float]
     box_in_world: OrientedBox | None = None
@@ -65,12 +72,25 @@ class RobotTarget:
 
 def designator_arms(designator: Designator) -> tuple[str, ...]:
     """The arms a designator allows: ``(arm left|right)``, else both."""
-    arm = designator.get("arm")
+    arm = single(designator, "arm")
     if arm is None:
         return ARMS
     if arm not in ARMS:
         raise UnknownNameError("arm", arm, ARMS)
     return (str(arm),)
+
+
+def designator_goals(designator: Designator) -> tuple[Goal, ...]:
+    """Every ``(to GOAL)`` of a designator, in description order (repeats dropped).
+
+    Raises:
+        UnknownNameError: a goal is neither ``reach`` nor ``see`` (the message lists them).
+    """
+    goals = distinct_values(designator, "to")
+    for goal in goals:
+        if goal not in GOALS:
+            raise UnknownNameError("robot location goal (to ...)", goal, GOALS)
+    return goals
 
 
 def parse_target(world: World, designator: Designator) -> RobotTarget:
@@ -79,30 +99,37 @@ def parse_target(world: World, designator: Designator) -> RobotTarget:
     Raises:
         UnknownNameError: an unknown goal (known: reach, see), object, or arm.
         NoRobotError: the world has no robot.
-        InvalidInputError: neither ``(obj NAME)`` nor ``(pose P)``, or a malformed pose.
+        ConflictingValuesError: ``obj``, ``pose``, ``arm`` or ``reachable-by`` given twice
+            with different values.
+        InvalidInputError: neither or both of ``(obj NAME)`` and ``(pose P)``, or a malformed
+            pose.
     """
-    goal = designator.get("to")
-    if goal not in GOALS:
-        raise UnknownNameError("robot location goal (to ...)", goal, GOALS)
+    goals = designator_goals(designator)
     if world.robot is None:
         raise NoRobotError(designator.description_text())
     designator_arms(designator)
-    name, pose = designator.get("obj"), designator.get("pose")
+    single(designator, "reachable-by")
+    name, pose = single(designator, "obj"), single(designator, "pose")
+    if name is not None and pose is not None:
+        raise InvalidInputError(
+            f"designator {designator.description_text()} has both (obj NAME) and (pose P); "
+            "give one target"
+        )
     if isinstance(name, Designator):  # an object designator: its grounding names the object
         name = name.reference()
     if name is not None:
         name = str(name)
         if name not in world.object_names:
-            raise UnknownNameError("object", name, world.object_names)
+            raise UnknownObjectError("object", name, world.object_names)
         box = world.object(name).box_in_world
         x, y, z = (float(v) for v in box.center.position)
-        return RobotTarget(goal, name, (x, y, z), box)
+        return RobotTarget(goals, name, (x, y, z), box)
     if pose is not None:
         from ..designators.rules import pose_from_term
 
         p = pose_from_term(pose)
         explicit = isinstance(pose, tuple) and len(pose) == 2  # ((x y z) (qx qy qz qw))
-        return RobotTarget(goal, None, p.position, None, p if explicit else None)
+        return RobotTarget(goals, None, p.position, None, p if explicit else None)
     raise InvalidInputError(
         f"designator {designator.description_text()} needs (obj NAME) or (pose P)"
     )
@@ -192,7 +219,7 @@ def reachability_robot(
     """
     if designator.get("to") is not None:
         return None
-    value = designator.get("reachable-by")
+    value = single(designator, "reachable-by")
     robot = world.robot
     if value is None:
         if table_setting_default and robot is not None:

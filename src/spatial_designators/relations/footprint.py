@@ -1,0 +1,174 @@
+"""The placed object's true footprint, and where its frame may go so that it stays on a support.
+
+``(on SURFACE)`` (and the support of every relation) keeps the placed object's whole footprint
+on the surface rectangle. The footprint is the object's outline in the (x, y) plane of its own
+frame:
+
+* **round** objects (shape class ``circle`` in the knowledge base: plate, bowl, cup, bottle) are
+  a disc of their radius (half the larger footprint extent, 0.13 m for a plate) centred on their
+  bounding-box centre: the yaw does not matter;
+* every other object is the convex hull of its collision geometry (``points_in_object`` of its
+  type), or the rectangle of its nominal extents for a type known only to the knowledge base.
+  Its extent along the support's axes depends on its yaw, so the allowed region is computed
+  for the **yaws the designator tries** (:func:`placed_yaws`): a frame position is allowed
+  when the footprint fits at every one of them. That is exact for one yaw and for the yaws
+  sampled about a reference-aligned edge; for ``(on SURFACE)`` alone (the edge, hence the yaw,
+  depends on the cell) the four edges' yaws are all required, which is conservative.
+
+The allowed frame positions form a rectangle in the support frame (the intersection, over the
+yaws, of the surface rectangle shrunk by the rotated footprint's extents and shifted by its
+offset from the frame): :func:`allowed_frame_box`. Units: metres, radians.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..costmaps.generators import yaw_offsets
+from .orientation import EDGE_YAWS_RAD, edge_yaw
+from .rules_placed import reference_base_yaw
+
+if TYPE_CHECKING:
+    from ..designators import Designator
+    from ..world import Surface
+    from .context import PlacedInfo, RelationContext
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """An object's outline in the (x, y) plane of its frame, m.
+
+    Attributes:
+        points_xy_m: Convex-hull (or rectangle corner) points ``(N, 2)`` in the object frame;
+            for a round object, its centre only ``(1, 2)``.
+        radius_m: For a round object, the disc radius; 0 for a polygon.
+    """
+
+    points_xy_m: np.ndarray
+    radius_m: float = 0.0
+
+    @property
+    def is_round(self) -> bool:
+        """Whether the footprint is a disc (its extents do not depend on the yaw)."""
+        return self.radius_m > 0.0
+
+    def extents_at(self, yaw_rad: float) -> tuple[float, float, float, float]:
+        """``(xmin, xmax, ymin, ymax)`` of the footprint turned by ``yaw_rad`` about its frame.
+
+        The bounds are in a frame at the object's frame origin whose axes are the object's
+        turned by ``-yaw_rad`` (so ``yaw_rad`` is the object's yaw relative to that frame), m.
+        """
+        c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+        pts = self.points_xy_m
+        u = c * pts[:, 0] - s * pts[:, 1]
+        v = s * pts[:, 0] + c * pts[:, 1]
+        r = self.radius_m
+        return (float(u.min()) - r, float(u.max()) + r, float(v.min()) - r, float(v.max()) + r)
+
+    @property
+    def reach_m(self) -> float:
+        """How far the footprint reaches from the frame origin in any direction, m."""
+        return float(np.hypot(self.points_xy_m[:, 0], self.points_xy_m[:, 1]).max()) + (
+            self.radius_m
+        )
+
+
+def disc(radius_m: float, centre_xy_m: Sequence[float] = (0.0, 0.0)) -> Footprint:
+    """A round footprint of ``radius_m`` centred at ``centre_xy_m`` in the object frame, m."""
+    return Footprint(np.array([[float(centre_xy_m[0]), float(centre_xy_m[1])]]), float(radius_m))
+
+
+def rectangle(extents_xy_m: Sequence[float]) -> Footprint:
+    """A rectangular footprint of the given full extents centred on the frame origin, m."""
+    hx, hy = 0.5 * float(extents_xy_m[0]), 0.5 * float(extents_xy_m[1])
+    return Footprint(np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]]))
+
+
+@dataclass(frozen=True)
+class AllowedBox:
+    """The frame positions at which a footprint fits on a surface, m (world frame).
+
+    Attributes:
+        centre_xy_in_world: The rectangle's centre.
+        yaw_rad: Its orientation (the surface's yaw), radians.
+        half_size_xy_m: Its half extents along the surface's x and y; a negative value means
+            that no position fits.
+    """
+
+    centre_xy_in_world: tuple[float, float]
+    yaw_rad: float
+    half_size_xy_m: tuple[float, float]
+
+    @property
+    def empty(self) -> bool:
+        """Whether no frame position fits."""
+        return self.half_size_xy_m[0] < 0.0 or self.half_size_xy_m[1] < 0.0
+
+
+def allowed_frame_box(
+    surface: Surface, footprint: Footprint, yaws_in_world_rad: Iterable[float]
+) -> AllowedBox:
+    """Where the frame of an object with ``footprint`` may go so that it is on ``surface``.
+
+    A position is allowed when the footprint, at every yaw of ``yaws_in_world_rad`` (world
+    frame, radians), lies inside the surface rectangle (boundary included).
+    """
+    hx_s, hy_s = 0.5 * surface.size_xy_m[0], 0.5 * surface.size_xy_m[1]
+    lo_x, hi_x, lo_y, hi_y = -hx_s, hx_s, -hy_s, hy_s
+    for yaw in yaws_in_world_rad:
+        xmin, xmax, ymin, ymax = footprint.extents_at(yaw - surface.yaw_rad)
+        lo_x, hi_x = max(lo_x, -hx_s - xmin), min(hi_x, hx_s - xmax)
+        lo_y, hi_y = max(lo_y, -hy_s - ymin), min(hi_y, hy_s - ymax)
+    mx, my = 0.5 * (lo_x + hi_x), 0.5 * (lo_y + hi_y)
+    c, s = math.cos(surface.yaw_rad), math.sin(surface.yaw_rad)
+    cx, cy = surface.center_xy_in_world
+    return AllowedBox(
+        (cx + c * mx - s * my, cy + s * mx + c * my),
+        surface.yaw_rad,
+        (0.5 * (hi_x - lo_x), 0.5 * (hi_y - lo_y)),
+    )
+
+
+def placed_footprint(ctx: RelationContext, placed: PlacedInfo) -> Footprint:
+    """The footprint of a designator's placed object (see the module docstring)."""
+    info = placed.type_info
+    round_ = info is None or info.shape == "circle"
+    known = placed.type is not None and placed.type in ctx.world.object_types.names
+    if round_:
+        if known:
+            box = ctx.world.object_types.shape(placed.type).box_in_object  # type: ignore[arg-type]
+            hx, hy = box.half_extents_m[:2]
+            return disc(max(hx, hy), box.center.position[:2])
+        return disc(0.5 * max(placed.extents_xy_m))
+    if known:
+        points = ctx.world.object_types.shape(placed.type).points_in_object  # type: ignore[arg-type]
+        return Footprint(np.ascontiguousarray(points[:, :2], dtype=float))
+    return rectangle(placed.extents_xy_m)
+
+
+def placed_yaws(ctx: RelationContext, designator: Designator, surface: Surface) -> list[float]:
+    """The world yaws (rad) the designator may give its placed object (:mod:`.rules_placed`).
+
+    Yaw 0 for objects whose orientation does not matter or that are symmetric; otherwise the
+    sampled yaws about each relation reference's aligned edge (or the viewpoint's line of
+    sight), or, with no relation, about each edge of ``surface``.
+    """
+    from .rules import RELATION_KEYS
+
+    placed = ctx.placed(designator)
+    if placed.rotationally_symmetric or not placed.orientation_matters:
+        return [0.0]
+    s = ctx.knowledge.settings
+    offsets = yaw_offsets(s.relation_orientation_samples, s.relation_orientation_step_rad)
+    references = dict.fromkeys(  # each reference once: ``(near R)`` may repeat
+        str(value) for key, value in designator.properties if key in RELATION_KEYS
+    )
+    bases = [reference_base_yaw(ctx, name, designator) for name in references]
+    if not bases:
+        bases = [surface.yaw_rad + edge_yaw(e) for e in EDGE_YAWS_RAD]
+    return [b + d for b in bases for d in offsets]
