@@ -28,7 +28,9 @@ ANGLE_TOLERANCE_RAD = 1e-4
 
 
 def _close(a: list[float], b: list[float], tolerance: float) -> bool:
-    return len(a) == len(b) and all(math.isclose(x, y, abs_tol=tolerance) for x, y in zip(a, b))
+    return len(a) == len(b) and all(
+        math.isclose(x, y, abs_tol=tolerance) for x, y in zip(a, b, strict=True)
+    )
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -44,7 +46,7 @@ def test_four_sets_match_the_recorded_report(seed):
     assert [(p["object"], p["type"], p["support"], p["arm"]) for p in got] == [
         (p["object"], p["type"], p["support"], p["arm"]) for p in want
     ]
-    for g, w in zip(got, want):
+    for g, w in zip(got, want, strict=True):
         assert _close(g["position"], w["position"], POSITION_TOLERANCE_M), g["object"]
         assert _close(g["orientation"], w["orientation"], ANGLE_TOLERANCE_RAD), g["object"]
         assert (g["base"] is None) == (w["base"] is None), g["object"]
