@@ -44,7 +44,7 @@ def main() -> None:
         ]
     ):
         world.add_object(f"{kind}-{i}", kind, (x, y))
-    world.add_robot(base=(-0.2, 1.7, 3.14159), torso_height_m=0.2)
+    world.add_robot("pr2", base=(-0.2, 1.7, 3.14159), joint_positions={"torso_lift_joint": 0.2})
 
     free = world.resting_pose("plate-0", -1.1, 2.6)  # touches the island only
     crowded = world.resting_pose("plate-0", -1.1, 1.7)  # overlaps the mug and the bowl

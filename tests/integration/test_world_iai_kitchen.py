@@ -46,8 +46,8 @@ def test_surfaces_agree_with_pybullet(kitchen_world):
     """The URDF-side rectangles match pybullet's own AABBs of the same links (+-1 mm margin)."""
     import pybullet
 
-    record = kitchen_world._book.environments["kitchen"]
-    names = kitchen_world._book.bodies[record.body].link_names
+    record = kitchen_world._client.book.environments["kitchen"]
+    names = kitchen_world._client.book.bodies[record.body].link_names
     for surface in kitchen_world.surfaces.values():
         index = names.index(surface.name) - 1
         lo, hi = pybullet.getAABB(record.body, index, physicsClientId=kitchen_world.client_id)

@@ -453,7 +453,11 @@ def test_an_absurd_resolution_is_refused_before_allocating(world, unchanged):
         (lambda w: w.remove_object("plate-9"), UnknownNameError, "'plate-9'"),
         (lambda w: w.contacts("plate-1", (1.0, 2.0, 3.0)), InvalidInputError, "Pose"),
         (lambda w: w.add_robot(base=(0.0, 0.0, NAN)), InvalidInputError, "yaw must be finite"),
-        (lambda w: w.add_robot(torso_height_m=9.0), InvalidInputError, "torso_lift_joint"),
+        (
+            lambda w: w.add_robot("pr2", joint_positions={"torso_lift_joint": 9.0}),
+            InvalidInputError,
+            "torso_lift_joint",
+        ),
         (lambda w: w.add_environment("kitchen"), SpatialDesignatorError, "'kitchen'"),
         (lambda w: w.surface("table_surfce"), UnknownNameError, "did you mean .table_surface"),
     ],

@@ -139,7 +139,6 @@ def _robot_state(world):
         lambda w: w.set_joint_positions({"torso_lift_joint": HUGE_INT}),
         lambda w: w.set_joint_positions({"r_shoulder_pan_joint": 0.1, "torso_lift_joint": "x"}),
         lambda w: w.set_joint_positions({"r_forearm_roll_joint": INF}),  # continuous joint
-        lambda w: w.set_torso_height(NAN),
         lambda w: w.robot_collisions(base=(0.0, 0.0, NAN)),
         lambda w: w.robot_collisions(joint_positions={"torso_lift_joint": NAN}),
         lambda w: w.settle(["plate-1"], duration_s=NAN),

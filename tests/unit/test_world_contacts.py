@@ -19,7 +19,7 @@ def world():
         w.add_object("plate-1", "plate", (-1.1, 1.5))
         w.add_object("cup-1", "cup", (-0.85, 1.5))
         w.add_object("bowl-1", "bowl", (-1.1, 2.2))
-        w.add_robot(base=(0.5, 1.5, 3.14159265), torso_height_m=0.1)
+        w.add_robot("pr2", base=(0.5, 1.5, 3.14159265), joint_positions={"torso_lift_joint": 0.1})
         yield w
 
 
@@ -27,10 +27,11 @@ def _state(world):
     cid = world.client_id
     poses = {
         n: pybullet.getBasePositionAndOrientation(r.body, physicsClientId=cid)
-        for n, r in world._book.objects.items()
+        for n, r in world._client.book.objects.items()
     }
     aabbs = {
-        n: pybullet.getAABB(r.body, physicsClientId=cid) for n, r in world._book.objects.items()
+        n: pybullet.getAABB(r.body, physicsClientId=cid)
+        for n, r in world._client.book.objects.items()
     }
     return poses, aabbs, {n: world.object_pose(n) for n in world.object_names}
 

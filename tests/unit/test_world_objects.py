@@ -132,7 +132,7 @@ def test_pybullet_pose_matches_the_object_frame_even_with_an_offset_inertial(kit
     import pybullet
 
     kitchen.add_object("mug-1", "mug", Pose.from_xyz_yaw(0.5, 0.5, 1.0, math.pi / 2))
-    body = kitchen._book.objects["mug-1"].body
+    body = kitchen._client.book.objects["mug-1"].body
     com, _ = pybullet.getBasePositionAndOrientation(body, physicsClientId=kitchen.client_id)
     assert com == pytest.approx((0.5, 0.5 + 0.0054, 1.0), abs=1e-6)  # handle along +y now
     lo, hi = pybullet.getAABB(body, physicsClientId=kitchen.client_id)

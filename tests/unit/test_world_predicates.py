@@ -53,3 +53,37 @@ def test_contact_and_above(rb):
 def test_rules_can_use_world_queries(rb):
     rb.add("(<- (on-island ?o) (supported-by ?o kitchen_island_surface) (object-type ?o cup))")
     assert values(rb, "(on-island ?o)", "?o") == ["cup-1"]
+
+
+def test_the_predicates_live_beside_the_rules_and_install_on_any_rule_base():
+    """``relations.world_predicates`` binds a world to a bare rule base; ``world/`` has no logic."""
+    from spatial_designators.logic import RuleBase
+    from spatial_designators.relations.world_predicates import install_world_predicates
+
+    with load_scene(
+        {
+            "environment": "kitchen",
+            "objects": [{"name": "cup-1", "type": "cup", "position": [-1.0, 2.2]}],
+        }
+    ) as world:
+        bare = RuleBase()
+        install_world_predicates(bare, world)
+        assert values(bare, "(supported-by ?o ?s)", "?s") == ["kitchen_island_surface"]
+
+
+def test_no_module_of_the_world_package_imports_the_logic_engine():
+    """Every import statement under world/ (lazy ones too) stays clear of ``logic``."""
+    import ast
+    from pathlib import Path
+
+    import spatial_designators.world as world_package
+
+    for path in Path(world_package.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                names = [("." * node.level) + (node.module or "")]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            assert not any(n.split(".")[-1] == "logic" or ".logic" in n for n in names), path

@@ -10,12 +10,14 @@ from spatial_designators.errors import InvalidInputError, UnknownNameError, Worl
 from spatial_designators.pose import Pose
 from spatial_designators.world import World
 
+TORSO = "torso_lift_joint"  # the PR2's (robot_spec("pr2").torso_joint)
+
 
 @pytest.fixture
 def world():
     with World(visual_shapes=False) as w:
         w.add_environment("kitchen")
-        w.add_robot(base=(0.5, 1.0, math.pi), torso_height_m=0.2)
+        w.add_robot("pr2", base=(0.5, 1.0, math.pi), joint_positions={TORSO: 0.2})
         yield w
 
 
@@ -36,18 +38,18 @@ def test_tables_name_joints_links_and_limits(world):
 
 def test_base_and_torso(world):
     assert world.robot_base == pytest.approx((0.5, 1.0, math.pi))
-    assert world.torso_height_m == pytest.approx(0.2)
+    assert world.joint_positions()[TORSO] == pytest.approx(0.2)
     world.set_robot_base((0.1, -0.2, 0.5))
     assert world.robot_link_pose("base_footprint").position == pytest.approx((0.1, -0.2, 0.0))
     assert world.robot_link_pose("base_footprint").yaw == pytest.approx(0.5)
     low = world.robot_link_pose("torso_lift_link").z
-    world.set_torso_height(0.3)
+    world.set_joint_positions({TORSO: 0.3})
     assert world.robot_link_pose("torso_lift_link").z == pytest.approx(low + 0.1, abs=1e-6)
     with pytest.raises(InvalidInputError):
-        world.set_torso_height(0.5)
+        world.set_joint_positions({TORSO: 0.5})
     with pytest.raises(InvalidInputError):
         world.set_robot_base((math.nan, 0.0, 0.0))
-    assert world.torso_height_m == pytest.approx(0.3)
+    assert world.joint_positions()[TORSO] == pytest.approx(0.3)
 
 
 def test_joint_setter_is_batched_checked_and_atomic(world):
@@ -81,7 +83,7 @@ def test_attached_object_follows_the_link(world):
     offset = palm.inverse() @ world.object_pose("cup-1")
     world.set_joint_positions({"r_shoulder_pan_joint": -0.8, "r_wrist_flex_joint": -0.5})
     world.set_robot_base((0.0, 0.5, 2.0))
-    world.set_torso_height(0.25)
+    world.set_joint_positions({TORSO: 0.25})
     palm = world.robot_link_pose("r_gripper_palm_link")
     assert (palm @ offset).is_close(world.object_pose("cup-1"), 1e-6, 1e-6)
     world.detach("cup-1")
@@ -106,9 +108,56 @@ def test_one_robot_per_world_and_robot_calls_need_one():
 def test_rejected_robot_configurations_leave_nothing_behind():
     with World(visual_shapes=False) as w:
         with pytest.raises(InvalidInputError):
-            w.add_robot(torso_height_m=2.0)
+            w.add_robot("pr2", joint_positions={TORSO: 2.0})
         assert w.robot is None
         w.add_robot(base=(0.5, 1.0, 0.0))
         with pytest.raises(UnknownNameError):
             w.robot_collisions(base=(-1.0, 1.0, 0.0), joint_positions={"nope": 0.0})
         assert w.robot_base == pytest.approx((0.5, 1.0, 0.0))
+
+
+ARM_URDF = """<robot name="stick">
+  <link name="base"><collision><geometry><box size="0.4 0.2 0.1"/></geometry></collision></link>
+  <link name="arm"><collision><origin xyz="0 0 0.25"/>
+    <geometry><cylinder radius="0.02" length="0.5"/></geometry></collision></link>
+  <joint name="lift" type="prismatic"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="0" upper="0.3" effort="10" velocity="1"/></joint>
+</robot>"""
+
+
+def test_any_urdf_loads_from_a_robot_body_spec(tmp_path):
+    """The world names no robot: a body spec (URDF, start posture) is all it needs."""
+    from spatial_designators.world import RobotBodySpec
+
+    (tmp_path / "stick.urdf").write_text(ARM_URDF)
+    spec = RobotBodySpec("stick", tmp_path / "stick.urdf", initial_joint_positions={"lift": 0.1})
+    with World(visual_shapes=False) as w:
+        robot = w.add_robot(spec, base=(1.0, 2.0, 0.0), joint_positions={})
+        assert robot.type == "stick" and robot.spec is spec and robot.movable_joints == ("lift",)
+        assert w.joint_positions() == {"lift": pytest.approx(0.1)}
+        assert w.robot_link_pose("arm").position == pytest.approx((1.0, 2.0, 0.1))
+        assert robot.footprint_xy_in_base == pytest.approx((-0.2, -0.1, 0.2, 0.1))
+        with w.copy() as other:
+            assert other.robot.spec is spec and other.joint_positions() == w.joint_positions()
+
+
+def test_robot_types_come_from_the_robot_package(world):
+    from spatial_designators.robot.specs import robot_body
+
+    assert world.robot.spec == robot_body("pr2")
+    xmin, ymin, xmax, ymax = world.robot.footprint_xy_in_base  # the base's collision mesh
+    assert (xmin, ymin, xmax, ymax) == pytest.approx((-0.334, -0.334, 0.334, 0.334), abs=2e-3)
+    with World(visual_shapes=False) as w, pytest.raises(UnknownNameError, match="pr2"):
+        w.add_robot("pr3")
+
+
+def test_top_view_draws_the_robot_footprint(world):
+    """The base outline is the footprint rectangle at the base pose: pixels 0.33 m out, not 0.4."""
+    from spatial_designators.costmaps import Grid
+    from spatial_designators.world.topview import top_view
+
+    world.set_robot_base((0.0, 0.0, 0.0))
+    image = top_view(world, Grid((-1.0, -1.0), 0.01, (200, 200)))
+    green = (image == (60, 160, 60)).all(axis=2)
+    rows = green.any(axis=1).nonzero()[0]
+    assert 0.6 <= (rows.max() - rows.min()) * 0.01 <= 0.72

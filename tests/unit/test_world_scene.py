@@ -236,3 +236,13 @@ def test_declared_types_are_read_when_declared(tmp_path):
     with pytest.raises(SceneFileError, match=r"t\.urdf.*does not parse") as e:
         load_scene(scene, base_dir=tmp_path, visual_shapes=False)
     assert e.value.field == "object_types.t"
+
+
+def test_scene_torso_height_sets_the_torso_joint_of_the_robot_spec():
+    """``torso_height_m`` maps to the spec's torso joint; the world itself names no joint."""
+    from spatial_designators.robot.specs import robot_spec
+
+    scene = {"environment": "kitchen", "robot": {"base": [0.5, 1.5, 0.0], "torso_height_m": 0.2}}
+    with load_scene(scene, visual_shapes=False) as world:
+        assert world.robot.type == "pr2"  # the default: the first built-in type
+        assert world.joint_positions()[robot_spec("pr2").torso_joint] == pytest.approx(0.2)

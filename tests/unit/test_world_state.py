@@ -17,7 +17,7 @@ def world():
         w.add_environment("kitchen")
         w.add_object("plate-1", "plate", (-1.1, 1.5))
         w.add_object("cup-1", "cup", (-0.85, 1.5), yaw_rad=0.4)
-        w.add_robot(base=(0.5, 1.5, math.pi), torso_height_m=0.15)
+        w.add_robot("pr2", base=(0.5, 1.5, math.pi), joint_positions={"torso_lift_joint": 0.15})
         palm = w.robot_link_pose("r_gripper_palm_link")
         w.add_object("held", "mug", Pose((palm.x - 0.12, palm.y, palm.z)))
         w.attach("held", "r_gripper_palm_link")

@@ -1,12 +1,10 @@
-"""The pybullet projection world: semantic maps, household objects, the PR2, collision queries.
+"""The pybullet projection world: semantic maps, household objects, a robot, collision queries.
 
 Importing this package imports pybullet (and nothing else heavy); it starts no client.
 """
 
 from __future__ import annotations
 
-from ._core import FLOOR_Z_M as FLOOR_Z_M
-from ._core import WorldObject as WorldObject
 from .collisions import CATEGORIES as CATEGORIES
 from .collisions import Contact as Contact
 from .collisions import ContactCategory as ContactCategory
@@ -22,8 +20,11 @@ from .object_types import ObjectType as ObjectType
 from .object_types import ObjectTypeRegistry as ObjectTypeRegistry
 from .object_types import data_urdf_dir as data_urdf_dir
 from .object_types import default_kitchen_path as default_kitchen_path
+from .objects import FLOOR_Z_M as FLOOR_Z_M
+from .objects import WorldObject as WorldObject
 from .robot import JointInfo as JointInfo
 from .robot import RobotModel as RobotModel
+from .robot_body import RobotBodySpec as RobotBodySpec
 from .scene import load_scene as load_scene
 from .scene import scene_summary as scene_summary
 from .semantic_map import EnvironmentLink as EnvironmentLink
@@ -49,6 +50,7 @@ __all__ = [
     "ObjectType",
     "ObjectTypeRegistry",
     "OrientedBox",
+    "RobotBodySpec",
     "RobotModel",
     "SemanticMap",
     "StaleSnapshotError",

@@ -91,7 +91,8 @@ class BaseFrame:
     def of(cls, client: int, body: int) -> BaseFrame:
         """Read the base inertial frame of ``body``."""
         info = pybullet.getDynamicsInfo(body, -1, physicsClientId=client)
-        return cls(tuple(info[3]), tuple(info[4]))  # type: ignore[arg-type]
+        (px, py, pz), (qx, qy, qz, qw) = info[3], info[4]
+        return cls((float(px), float(py), float(pz)), (float(qx), float(qy), float(qz), float(qw)))
 
     def link_to_base(
         self, position: Position, orientation: Orientation

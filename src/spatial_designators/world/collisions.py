@@ -22,12 +22,15 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import pybullet
 
 ContactCategory = Literal["object", "environment", "robot"]
 CATEGORIES: tuple[ContactCategory, ...] = ("object", "environment", "robot")
+
+ContactPoint = tuple[Any, ...]
+"""One of pybullet's ``getClosestPoints`` results (index 6: point on B, 8: distance, m)."""
 
 DEFAULT_PENETRATION_TOLERANCE_M = 1e-3
 DEFAULT_TOUCH_DISTANCE_M = 1e-3
@@ -186,7 +189,7 @@ def closest_contact(
     part: str,
     entry: BodyEntry,
     other_link: int,
-    points: Iterable[tuple],  # type: ignore[type-arg]
+    points: Iterable[ContactPoint],
     penetration_tolerance_m: float,
 ) -> Contact:
     """The :class:`Contact` of the closest of pybullet's ``getClosestPoints`` results."""
@@ -203,8 +206,8 @@ def closest_contact(
     )
 
 
-def _distance(point: tuple) -> float:  # type: ignore[type-arg]
-    return point[8]
+def _distance(point: ContactPoint) -> float:
+    return float(point[8])
 
 
 def report(

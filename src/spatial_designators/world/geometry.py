@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..pose import Pose, Vector3, rotation_matrix
+from ..typing import vector3
 
 MAX_MODEL_LENGTH_M = 1.0e3
 """The largest coordinate magnitude or size (m) accepted from a model or scene file: URDF
@@ -37,12 +38,12 @@ class Aabb:
     @property
     def center_m(self) -> Vector3:
         """The centre point, m."""
-        return tuple(0.5 * (a + b) for a, b in zip(self.min_m, self.max_m, strict=True))  # type: ignore[return-value]
+        return vector3(0.5 * (a + b) for a, b in zip(self.min_m, self.max_m, strict=True))
 
     @property
     def size_m(self) -> Vector3:
         """The extents along x, y, z, m."""
-        return tuple(b - a for a, b in zip(self.min_m, self.max_m, strict=True))  # type: ignore[return-value]
+        return vector3(b - a for a, b in zip(self.min_m, self.max_m, strict=True))
 
     def contains_xy(self, x: float, y: float, margin_m: float = 0.0) -> bool:
         """Whether the point ``(x, y)`` lies in the box's x-y footprint grown by ``margin_m``."""
@@ -61,7 +62,8 @@ class Aabb:
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
         if len(pts) == 0:
             raise InvalidInputError("cannot bound an empty point set")
-        return cls(tuple(pts.min(axis=0).tolist()), tuple(pts.max(axis=0).tolist()))  # type: ignore[arg-type]
+        (x0, y0, z0), (x1, y1, z1) = pts.min(axis=0).tolist(), pts.max(axis=0).tolist()
+        return cls((x0, y0, z0), (x1, y1, z1))
 
 
 @dataclass(frozen=True)
@@ -79,7 +81,7 @@ class OrientedBox:
     @property
     def size_m(self) -> Vector3:
         """Full extents along the box's own x, y, z, m."""
-        return tuple(2.0 * h for h in self.half_extents_m)  # type: ignore[return-value]
+        return vector3(2.0 * h for h in self.half_extents_m)
 
     def corners(self) -> np.ndarray:
         """Return the 8 corners, shape ``(8, 3)``, in the frame ``center`` is expressed in."""
@@ -104,7 +106,7 @@ def transform_points(pose: Pose, points: np.ndarray) -> np.ndarray:
 
 def box_points(size_m: Sequence[float]) -> np.ndarray:
     """Return the 8 corners of a box of full ``size_m`` centred at the origin, ``(8, 3)``."""
-    return OrientedBox(Pose(), tuple(0.5 * float(s) for s in size_m)).corners()  # type: ignore[arg-type]
+    return OrientedBox(Pose(), vector3(0.5 * float(s) for s in size_m)).corners()
 
 
 def cylinder_points(radius_m: float, length_m: float) -> np.ndarray:
@@ -131,8 +133,8 @@ def sphere_points(radius_m: float) -> np.ndarray:
 def box_of_points(points: np.ndarray) -> OrientedBox:
     """Return the box aligned with the points' frame that holds them (centre + half extents)."""
     aabb = Aabb.of_points(points)
-    half = tuple(0.5 * s for s in aabb.size_m)
-    return OrientedBox(Pose(aabb.center_m), half)  # type: ignore[arg-type]
+    half = vector3(0.5 * s for s in aabb.size_m)
+    return OrientedBox(Pose(aabb.center_m), half)
 
 
 def lowest_z(points: np.ndarray, orientation: Sequence[float]) -> float:

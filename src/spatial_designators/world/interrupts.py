@@ -16,7 +16,7 @@ from __future__ import annotations
 import functools
 import threading
 from collections.abc import Callable
-from typing import Any, Protocol, TypeVar
+from typing import Any, Protocol, TypeVar, cast
 
 from ..interrupts import RESTORE_ATTEMPTS as RESTORE_ATTEMPTS
 from ..interrupts import Deferral as Deferral
@@ -39,7 +39,7 @@ def synchronized(method: F) -> F:
         with self._lock:
             return method(self, *args, **kwargs)
 
-    return locked  # type: ignore[return-value]
+    return cast(F, locked)
 
 
 def atomic(method: F) -> F:
@@ -55,4 +55,4 @@ def atomic(method: F) -> F:
         with self._lock, deferred_interrupts():
             return method(self, *args, **kwargs)
 
-    return guarded  # type: ignore[return-value]
+    return cast(F, guarded)

@@ -33,7 +33,9 @@ def mesh_hull_points(
         import trimesh
 
         mesh = trimesh.load(str(mesh_path), force="mesh", process=False)
-        vertices = np.asarray(mesh.vertices, dtype=float) * np.asarray(scale, dtype=float)
+        if not isinstance(mesh, trimesh.Trimesh):  # force="mesh" gives one, or raises
+            raise ValueError(f"not a triangle mesh ({type(mesh).__name__})")
+        vertices = np.asarray(mesh.vertices, dtype=np.float64) * np.asarray(scale, dtype=float)
         if len(vertices) < 4:
             raise ValueError(f"only {len(vertices)} vertices")
         if not np.all(np.isfinite(vertices)):
@@ -41,7 +43,7 @@ def mesh_hull_points(
         if np.abs(vertices).max() > MAX_MODEL_LENGTH_M:
             raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
         hull = trimesh.convex.convex_hull(vertices)
-        return read_only(np.asarray(hull.vertices, dtype=float))
+        return read_only(np.asarray(hull.vertices, dtype=np.float64))
     except ModelLoadError:
         raise
     except Exception as e:  # trimesh raises many types for bad files

@@ -48,7 +48,7 @@ BUILTIN_TYPES: tuple[str, ...] = (
 
 def data_urdf_dir() -> Path:
     """Return the folder of the URDF files shipped with the package."""
-    return Path(str(resources.files("spatial_designators").joinpath("data", "urdf")))
+    return Path(str(resources.files("spatial_designators").joinpath("data").joinpath("urdf")))
 
 
 def default_kitchen_path() -> Path:
@@ -200,7 +200,8 @@ class ObjectTypeRegistry:
             ) from e
         if len(s) != 3:
             raise InvalidInputError(f"object type '{name}': scale needs 1 or 3 factors: {scale!r}")
-        t = ObjectType(name, mesh_path=Path(mesh_path).resolve(), mass_kg=mass, mesh_scale=s)  # type: ignore[arg-type]
+        factors = (s[0], s[1], s[2])
+        t = ObjectType(name, mesh_path=Path(mesh_path).resolve(), mass_kg=mass, mesh_scale=factors)
         return self.register(t, replace=replace)
 
     def get(self, name: str) -> ObjectType:

@@ -1,29 +1,33 @@
-"""The robot in the projection world: the PR2 URDF in pybullet, joint and link tables.
+"""A robot body in pybullet: its joint and link tables, limits, link poses and footprint.
 
 Only the pybullet side lives here (names -> indices, limits, batched joint resets, link poses);
-kinematics and IK are Pinocchio's (``spatial_designators.robot``). The PR2 URDF of the installed
-example-robot-data names its meshes ``package://example-robot-data/robots/...``; they are
-resolved to absolute paths in a resolved copy of the URDF that pybullet loads.
+which robots exist, their arms and kinematics are the robot package's
+(:mod:`spatial_designators.robot`). Any URDF loads: the world knows a robot only through a
+:class:`~.robot_body.RobotBodySpec`.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from types import MappingProxyType
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
+import numpy as np
 import pybullet
 
 from ..errors import InvalidInputError, ModelLoadError, UnknownNameError
 from ..pose import Pose
 from .bodies import BaseFrame, link_names
-from .urdf import UrdfModel, read_urdf
+from .geometry import transform_points
+from .semantic_map import geometry_points
+from .urdf import UrdfModel
 
-ROBOT_TYPES: tuple[str, ...] = ("pr2",)
-PR2_TORSO_JOINT = "torso_lift_joint"
+if TYPE_CHECKING:
+    from .robot_body import RobotBodySpec
+
 MAX_PYBULLET_JOINTS = 127  # pybullet 3.2.7's getLinkState fails on bodies with 128 or more
 
 JointKind = Literal["revolute", "prismatic", "fixed", "other"]
@@ -68,29 +72,33 @@ class JointInfo:
         return v
 
 
-def robot_urdf(robot_type: str) -> UrdfModel:
-    """Parse the URDF of a known robot type (only ``"pr2"``) with its packages resolved."""
-    if robot_type != "pr2":
-        raise UnknownNameError("robot type", robot_type, ROBOT_TYPES)
-    from ..robot.model_files import pr2_package_dirs, pr2_urdf_path
-
-    packages = {"example-robot-data": Path(pr2_package_dirs()[0]) / "example-robot-data"}
-    return read_urdf(pr2_urdf_path(), packages)
-
-
 class RobotModel:
-    """Joint and link tables of a robot body loaded in one pybullet client (read-only)."""
+    """Joint and link tables of a robot body loaded in one pybullet client (read-only).
 
-    def __init__(self, robot_type: str, model: UrdfModel, client: int, body: int) -> None:
-        """Read the tables of ``body`` (the loaded ``model``) from pybullet."""
+    Attributes:
+        spec: What was loaded (:class:`~.robot_body.RobotBodySpec`).
+        type, name: The robot's type name (``spec.type_name``).
+        urdf: The parsed URDF.
+        body: The pybullet body id.
+        base_link: The root link's name (the frame the world's robot base pose places).
+        joints: Joint name -> :class:`JointInfo`; ``movable_joints`` names the revolute and
+            prismatic ones.
+        links: Link name -> pybullet link index (-1 for the base link).
+        link_names: Link names by pybullet link index + 1.
+        collision_links: Link indices that have collision shapes.
+    """
+
+    def __init__(self, spec: RobotBodySpec, model: UrdfModel, client: int, body: int) -> None:
+        """Read the tables of ``body`` (``model`` just loaded, at the origin) from pybullet."""
         n = pybullet.getNumJoints(body, physicsClientId=client)
         if n > MAX_PYBULLET_JOINTS:
             raise ModelLoadError(
-                f"robot '{robot_type}' has {n} joints; pybullet 3.2.7 cannot query link states "
-                f"of bodies with more than {MAX_PYBULLET_JOINTS}"
+                f"robot '{spec.type_name}' has {n} joints; pybullet 3.2.7 cannot query link "
+                f"states of bodies with more than {MAX_PYBULLET_JOINTS}"
             )
-        self.type = robot_type
-        self.name = robot_type
+        self.spec = spec
+        self.type = spec.type_name
+        self.name = spec.type_name
         self.urdf = model
         self.body = body
         self.base_frame = BaseFrame.of(client, body)
@@ -124,6 +132,15 @@ class RobotModel:
             for i in range(len(names))
             if pybullet.getCollisionShapeData(body, i - 1, physicsClientId=client)
         )
+
+    @functools.cached_property
+    def footprint_xy_in_base(self) -> tuple[float, float, float, float]:
+        """The base's footprint ``(xmin, ymin, xmax, ymax)``, m, in the base link frame.
+
+        The rectangle around the collision shapes of the links fixed to the base link
+        (:func:`base_footprint_xy`; computed on first use).
+        """
+        return base_footprint_xy(self.urdf)
 
     def joint(self, name: str) -> JointInfo:
         """Return the joint called ``name``; :class:`UnknownNameError` lists the joints."""
@@ -173,3 +190,34 @@ class RobotModel:
             self.body, link_index, computeForwardKinematics=True, physicsClientId=client
         )
         return Pose(state[4], state[5])
+
+
+def base_footprint_xy(model: UrdfModel) -> tuple[float, float, float, float]:
+    """``(xmin, ymin, xmax, ymax)`` (m, root link frame) around the base's collision shapes.
+
+    The links counted are those that fixed joints join to the root link (for a mobile robot:
+    its base, not its wheels, torso or arms); a model with no collision shape there counts
+    every link at zero joint positions. Read from the URDF's collision geometry (mesh hulls).
+    """
+    children: dict[str, list[str]] = {}
+    for joint in model.joints:
+        if joint.type == "fixed":
+            children.setdefault(joint.parent, []).append(joint.child)
+    fixed, todo = [], [model.root_link]
+    while todo:
+        name = todo.pop()
+        fixed.append(name)
+        todo += children.get(name, [])
+    links = [model.links[n] for n in fixed if model.links[n].collisions]
+    links = links or [link for link in model.links.values() if link.collisions]
+    if not links:
+        return (0.0, 0.0, 0.0, 0.0)
+    xy = np.concatenate(
+        [
+            transform_points(link.pose_in_root @ g.origin_in_link, geometry_points(g))[:, :2]
+            for link in links
+            for g in link.collisions
+        ]
+    )
+    (xmin, ymin), (xmax, ymax) = xy.min(axis=0), xy.max(axis=0)
+    return (float(xmin), float(ymin), float(xmax), float(ymax))

@@ -18,7 +18,10 @@ Format (paths are relative to the scene file, or to ``base_dir`` for a dict)::
 
 ``position: [x, y]`` rests the object on the highest surface whose rectangle contains (x, y)
 (or on ``surface`` when given); with no surface there it rests on the floor (z = 0).
-``[x, y, z]`` puts the object's frame there. Every error is a :class:`SceneFileError` whose
+``[x, y, z]`` puts the object's frame there. ``robot.type`` is a type of
+:mod:`spatial_designators.robot.specs` (default: the first built-in one);
+``torso_height_m`` (m) sets that robot spec's ``torso_joint``, ``joint_positions`` any joint by
+its URDF name. Every error is a :class:`SceneFileError` whose
 ``field`` is the JSON path of the offending value, e.g. ``objects[2].type``.
 
 Hostile files end in that error too, never in a traceback or a hang:
@@ -252,10 +255,15 @@ def _positive(value: Any, where: str, high: float) -> float:
 
 
 def _robot(world: World, spec: Mapping[str, Any]) -> None:
+    """Add the scene's robot; its type and torso joint come from the robot package's specs."""
+    from ..robot.specs import ROBOT_TYPES, robot_spec  # the robot package knows the types
+
     _unknown_keys(spec, _ROBOT_KEYS, "robot")
-    robot_type = _string(spec.get("type", "pr2"), "robot.type")
-    if robot_type != "pr2":
-        raise SceneFileError("robot.type", f"unknown robot type '{robot_type}'; known: pr2")
+    robot_type = _string(spec.get("type", ROBOT_TYPES[0]), "robot.type")
+    try:
+        torso_joint = robot_spec(robot_type).torso_joint
+    except UnknownNameError as e:
+        raise SceneFileError("robot.type", str(e)) from e
     if "base" not in spec:
         raise SceneFileError("robot.base", "missing field ([x, y, yaw])")
     base = spec["base"]
@@ -267,14 +275,12 @@ def _robot(world: World, spec: Mapping[str, Any]) -> None:
         _string(k, "robot.joint_positions"): _number(v, f"robot.joint_positions.{k}")
         for k, v in _object(spec.get("joint_positions", {}), "robot.joint_positions").items()
     }
+    positions = dict(joints)
     torso = spec.get("torso_height_m")
+    if torso is not None:  # the torso joint of the robot's spec, m
+        positions[torso_joint] = _number(torso, "robot.torso_height_m")
     try:
-        world.add_robot(
-            robot_type,
-            base=(x, y, yaw),
-            torso_height_m=None if torso is None else _number(torso, "robot.torso_height_m"),
-            joint_positions=joints,
-        )
+        world.add_robot(robot_type, base=(x, y, yaw), joint_positions=positions)
     except SceneFileError:
         raise
     except SpatialDesignatorError as e:

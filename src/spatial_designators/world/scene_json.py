@@ -85,7 +85,7 @@ def _check_nesting(text: str, path: Path) -> None:
             depth -= 1
 
 
-class _JsonObject(dict):  # type: ignore[type-arg]
+class _JsonObject(dict[str, Any]):
     """A parsed JSON object that remembers the first key it was given twice."""
 
     duplicate: str | None = None
@@ -106,8 +106,8 @@ def _check_duplicates(data: Any) -> None:
     while stack:
         value, where = stack.pop()
         if isinstance(value, dict):
-            if getattr(value, "duplicate", None) is not None:
-                key = value.duplicate
+            key = getattr(value, "duplicate", None)
+            if key is not None:
                 raise SceneFileError(
                     f"{where}.{key}" if where else key,
                     "given twice in one JSON object (only one may be given)",

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import ModelLoadError, UnknownNameError
 from ..pose import Pose, normalize_angle, quaternion_from_yaw, rotation_matrix
+from ..typing import vector3
 from .geometry import (
     Aabb,
     OrientedBox,
@@ -230,8 +231,8 @@ class SemanticMap:
             boxes = []
             for g in link.collisions:
                 local = Aabb.of_points(geometry_points(g))
-                half = tuple(0.5 * s for s in local.size_m)
-                box_in_geometry = OrientedBox(Pose(local.center_m), half)  # type: ignore[arg-type]
+                half = vector3(0.5 * s for s in local.size_m)
+                box_in_geometry = OrientedBox(Pose(local.center_m), half)
                 boxes.append(box_in_geometry.transformed(link.pose_in_world @ g.origin_in_link))
             self._boxes[link_name] = tuple(boxes)
         return self._boxes[link_name]

@@ -13,6 +13,7 @@ taken after those additions is then stale and refuses to restore).
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import pybullet
@@ -89,10 +90,38 @@ class Book:
         return frozenset(self.bodies) | frozenset(self.parked)
 
 
-def _drop_state(client: Client, state_id: int) -> None:
+_PARK_Z_M = -1.0e4  # removed bodies that a snapshot still needs wait down here
+
+
+def drop_state(client: Client, state_id: int) -> None:
+    """Release a saved pybullet state (a snapshot's finalizer; nothing if the client is gone)."""
     if client.connected:
         with contextlib.suppress(pybullet.error):
             pybullet.removeState(state_id, physicsClientId=client.id)
+
+
+def discard_object_body(
+    client: int, book: Book, snapshots: Iterable[WorldSnapshot], record: ObjectRecord
+) -> None:
+    """Remove a removed object's body, or park it far away while a live snapshot holds it."""
+    if any(record.body in s.body_ids for s in snapshots):
+        book.parked[record.body] = record
+        pybullet.resetBasePositionAndOrientation(
+            record.body,
+            (1.0e4 + 10.0 * record.body, 1.0e4, _PARK_Z_M),
+            (0, 0, 0, 1),
+            physicsClientId=client,
+        )
+    else:
+        pybullet.removeBody(record.body, physicsClientId=client)
+
+
+def collect_parked(client: int, book: Book, snapshots: Iterable[WorldSnapshot]) -> None:
+    """Remove the parked bodies that no live snapshot holds any more."""
+    held = [s.body_ids for s in snapshots]
+    for body in [b for b in book.parked if not any(b in ids for ids in held)]:
+        del book.parked[body]
+        pybullet.removeBody(body, physicsClientId=client)
 
 
 @dataclass(frozen=True, eq=False)

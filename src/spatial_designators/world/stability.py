@@ -1,8 +1,10 @@
-"""Stability checks in a robot-free mirror of a world (cheap physics).
+"""Physics: gravity settling of a world's objects, and stability checks in a robot-free mirror.
 
-Simulating gravity in a world that holds the PR2 costs about ten times more than without it (its
-90 links take part in every step), and the robot has no business in a check of whether a plate
-rests on a counter. A :class:`StabilityChecker` keeps a second world with the same environments
+:class:`Physics` simulates gravity in the world itself and restores it exactly afterwards
+(:meth:`World.settle <spatial_designators.world.World.settle>`). Simulating gravity in a world
+that holds a robot costs about ten times more than without it (all its links take part in every
+step: 90 for the PR2), and the robot has no business in a check of whether a plate rests on a
+counter. A :class:`StabilityChecker` keeps a second world with the same environments
 and the same household objects (those not held by the robot), brought up to date before each
 check, and runs :meth:`World.settle` there. The checked world is never touched.
 """
@@ -14,6 +16,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import pybullet
+
+from ..errors import InvalidInputError
+from .bodies import set_base_pose
+from .checks import finite
+from .client import WorldClient
+from .interrupts import atomic, restoring
+from .objects import Objects
+from .state import State
 
 if TYPE_CHECKING:
     from .world import World
@@ -49,6 +59,55 @@ def simulate_displacements(
         end = pybullet.getBasePositionAndOrientation(body, physicsClientId=client)[0]
         moved[name] = float(np.linalg.norm(np.subtract(end, start[name])))
     return moved
+
+
+class Physics:
+    """Gravity simulations in one world, undone afterwards (see :class:`World` for the API)."""
+
+    def __init__(self, client: WorldClient, objects: Objects, state: State) -> None:
+        """Simulate ``client``'s bodies; restore them through ``state``'s snapshots."""
+        self._client = client
+        self._lock = client.lock
+        self._objects = objects
+        self._state = state
+
+    @atomic
+    def settle(
+        self,
+        names: Sequence[str] | None = None,
+        duration_s: float = 0.25,
+        time_step_s: float = 1 / 240,
+    ) -> dict[str, float]:
+        """How far (m) each object moves under gravity; see :meth:`World.settle`."""
+        duration = finite(duration_s, "duration_s")
+        step = finite(time_step_s, "time_step_s")
+        if not (0.0 < duration <= 5.0 and 0.0 < step <= duration):
+            raise InvalidInputError(
+                f"need 0 < time_step_s <= duration_s <= 5, got {time_step_s!r}, {duration_s!r}"
+            )
+        book = self._client.book
+        held = set(book.attachments)
+        if names is None:
+            names = [n for n in book.objects if n not in held]
+        records = [self._objects.record(n) for n in names]
+        cid = self._client.id
+        snap = self._state.snapshot()
+
+        def put_back() -> None:
+            pybullet.setGravity(0.0, 0.0, 0.0, physicsClientId=cid)
+            self._state.restore(snap)
+
+        with restoring(put_back) as interrupt:
+            robot = self._client.book.robot
+            if robot is not None:
+                set_base_pose(cid, robot.body, robot.base_frame, (0.0, 0.0, -1.0e3), (0, 0, 0, 1))
+            return simulate_displacements(
+                cid,
+                {r.name: r.body for r in records},
+                max(1, round(duration / step)),
+                step,
+                stop=lambda: interrupt.interrupted,  # raised after the restore
+            )
 
 
 class StabilityChecker:

@@ -2,8 +2,9 @@
 
 Furniture (environment collision boxes above the floor) is grey, support surfaces are light
 wood with an outline, household objects dark blue (their oriented footprints; discs for round
-ones), the robot's base a green square with a line for its heading. +x points right and +y
-up, matching :func:`spatial_designators.costmaps.render_png`'s backgrounds.
+ones), the robot's base footprint a green outline with a line for its heading (the rectangle
+around the base's collision shapes, :attr:`~.robot.RobotModel.footprint_xy_in_base`). +x points
+right and +y up, matching :func:`spatial_designators.costmaps.render_png`'s backgrounds.
 """
 
 from __future__ import annotations
@@ -23,8 +24,6 @@ _SURFACE = (170, 205, 230)
 _SURFACE_EDGE = (60, 90, 120)
 _OBJECT = (140, 60, 20)
 _ROBOT = (60, 160, 60)
-#: Half the PR2 base footprint side, m.
-PR2_BASE_HALF_SIDE_M = 0.335
 
 
 def top_view(world: World, grid: Grid, pixels_per_cell: float = 1.0) -> np.ndarray:
@@ -73,17 +72,18 @@ def top_view(world: World, grid: Grid, pixels_per_cell: float = 1.0) -> np.ndarr
             continue
         corners = box.corners()
         cv2.fillConvexPoly(image, cv2.convexHull(to_pixels(corners[:, :2])), _OBJECT)
-    if world.robot is not None:
+    robot = world.robot
+    if robot is not None:
         x, y, yaw = world.robot_base
         c, s = math.cos(yaw), math.sin(yaw)
-        h = PR2_BASE_HALF_SIDE_M
-        square = np.array(
+        xmin, ymin, xmax, ymax = robot.footprint_xy_in_base
+        outline = np.array(
             [
                 [x + c * a - s * b, y + s * a + c * b]
-                for a, b in ((h, h), (-h, h), (-h, -h), (h, -h))
+                for a, b in ((xmax, ymax), (xmin, ymax), (xmin, ymin), (xmax, ymin))
             ]
         )
-        cv2.polylines(image, [to_pixels(square)], True, _ROBOT, 2)
-        tip = to_pixels(np.array([[x, y], [x + c * h, y + s * h]]))
+        cv2.polylines(image, [to_pixels(outline)], True, _ROBOT, 2)
+        tip = to_pixels(np.array([[x, y], [x + c * xmax, y + s * xmax]]))
         cv2.line(image, tuple(tip[0]), tuple(tip[1]), _ROBOT, 2)
     return image

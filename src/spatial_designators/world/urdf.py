@@ -29,10 +29,11 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Literal
+from typing import Literal, cast
 
 from ..errors import ModelLoadError, UnknownNameError
 from ..pose import Pose, Quaternion, Vector3, quaternion_multiply
+from ..typing import vector3
 from .geometry import MAX_MODEL_LENGTH_M
 
 PackageMap = Mapping[str, "str | os.PathLike[str]"]
@@ -134,7 +135,7 @@ def _floats(
 def _extents(text: str | None, n: int, where: str) -> tuple[float, ...]:
     values = _floats(text, n, 0.0, where, MAX_MODEL_LENGTH_M)
     if any(v < 0.0 for v in values):
-        raise ModelLoadError(f"{where}: expected numbers >= 0, got {text[:80]!r}")
+        raise ModelLoadError(f"{where}: expected numbers >= 0, got {(text or '')[:80]!r}")
     return values
 
 
@@ -143,7 +144,8 @@ def _origin(element: ET.Element | None, where: str) -> Pose:
         return Pose()
     xyz = _floats(element.get("xyz"), 3, 0.0, f"{where} origin xyz", MAX_MODEL_LENGTH_M)
     rpy = _floats(element.get("rpy"), 3, 0.0, f"{where} origin rpy")
-    return Pose(xyz, quaternion_from_rpy(*rpy))  # type: ignore[arg-type]
+    roll, pitch, yaw = rpy
+    return Pose(vector3(xyz), quaternion_from_rpy(roll, pitch, yaw))
 
 
 _FINITE_ATTRIBUTES = {
@@ -280,7 +282,7 @@ def _geometry(collision: ET.Element, where: str, resolved: dict[str, Path]) -> G
     origin = _origin(collision.find("origin"), where)
     if shape.tag == "box":
         size = _extents(shape.get("size"), 3, f"{where} box size")
-        return Geometry("box", origin, size)  # type: ignore[arg-type]
+        return Geometry("box", origin, vector3(size))
     if shape.tag in ("cylinder", "sphere"):
         r = _extents(shape.get("radius"), 1, f"{where} radius")[0]
         if shape.tag == "sphere":
@@ -292,7 +294,7 @@ def _geometry(collision: ET.Element, where: str, resolved: dict[str, Path]) -> G
         path = resolved.get(shape.get("filename", ""))
         if path is None:
             raise ModelLoadError(f"{where}: mesh without a filename")
-        return Geometry("mesh", origin, scale, path)  # type: ignore[arg-type]
+        return Geometry("mesh", origin, vector3(scale), path)
     raise ModelLoadError(f"{where}: unsupported geometry <{shape.tag}>")
 
 
@@ -350,24 +352,30 @@ def read_urdf(path: str | os.PathLike[str], packages: PackageMap | None = None) 
             raise ModelLoadError(f"{where_file}: joint '{name}' has unknown type '{joint_type}'")
         origin = _origin(j.find("origin"), f"{where_file} joint '{name}'")
         joints.append(
-            UrdfJoint(name, joint_type, parent.get("link", ""), child.get("link", ""), origin)  # type: ignore[arg-type]
+            UrdfJoint(
+                name,
+                cast(JointType, joint_type),  # checked against the URDF joint types above
+                parent.get("link", ""),
+                child.get("link", ""),
+                origin,
+            )
         )
 
     link_list = robot.findall("link")
     root = _tree_root(where_file, [link.get("name", "") for link in link_list], joints)
-    for j in robot.findall("joint"):
-        _check_numbers(j, f"{where_file} joint '{j.get('name', '')}'")
+    for element in robot.findall("joint"):
+        _check_numbers(element, f"{where_file} joint '{element.get('name', '')}'")
     link_elements = {link.get("name", ""): link for link in link_list}
     by_parent: dict[str, list[UrdfJoint]] = {}
-    for j in joints:
-        by_parent.setdefault(j.parent, []).append(j)
+    for joint in joints:
+        by_parent.setdefault(joint.parent, []).append(joint)
     poses = {root: Pose()}
     stack = [root]
     while stack:  # a tree (checked above): each link is reached exactly once
         parent_name = stack.pop()
-        for j in by_parent.get(parent_name, ()):
-            poses[j.child] = poses[parent_name] @ j.origin_in_parent
-            stack.append(j.child)
+        for joint in by_parent.get(parent_name, ()):
+            poses[joint.child] = poses[parent_name] @ joint.origin_in_parent
+            stack.append(joint.child)
 
     links: dict[str, UrdfLink] = {}
     for name, element in link_elements.items():

@@ -1,5 +1,6 @@
 """World queries for the rule engine: host predicates bound to one projection world.
 
+They live beside the rules that read them (the world itself imports no logic engine).
 Installed by :func:`install_world_predicates` (the spatial reasoner does it). Names are symbols;
 poses are terms ``((x y z) (qx qy qz qw))`` in the world frame (m). Each predicate enumerates
 its unbound arguments lazily:
@@ -21,14 +22,17 @@ world's order.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..logic import RuleBase, Substitution, Symbol, unify, walk
 
 if TYPE_CHECKING:
     from ..pose import Pose
-    from .world import World
+    from ..world import World
+
+Solutions = Iterator[Substitution | None]
+"""What a host predicate yields: extended substitutions (None: that candidate failed)."""
 
 #: Gap (m) between an object's lowest point and a surface top still counted as resting on it.
 SUPPORT_TOLERANCE_M = 0.01
@@ -84,12 +88,14 @@ def is_above(world: World, a: str, b: str) -> bool:
 def install_world_predicates(rb: RuleBase, world: World) -> None:
     """Define the world predicates on ``rb``, bound to ``world``."""
 
-    def objects(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Iterator[Substitution]:
+    def objects(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Solutions:
         for name in _names(walk(args[0], s), world.object_names):
             yield unify(args[0], Symbol(name), s)
 
-    def object_attribute(attribute):
-        def handler(rb: RuleBase, args: tuple[Any, ...], s: Substitution):
+    Handler = Callable[[RuleBase, tuple[Any, ...], Substitution], Solutions]
+
+    def object_attribute(attribute: Callable[[str], Any]) -> Handler:
+        def handler(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Solutions:
             for name in _names(walk(args[0], s), world.object_names):
                 s2 = unify(args[0], Symbol(name), s)
                 if s2 is not None:
@@ -97,11 +103,11 @@ def install_world_predicates(rb: RuleBase, world: World) -> None:
 
         return handler
 
-    def surfaces(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Iterator[Substitution]:
+    def surfaces(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Solutions:
         for name in _names(walk(args[0], s), world.surfaces):
             yield unify(args[0], Symbol(name), s)
 
-    def supported_by(rb: RuleBase, args: tuple[Any, ...], s: Substitution):
+    def supported_by(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Solutions:
         for name in _names(walk(args[0], s), world.object_names):
             surface = supporting_surface_name(world, name)
             if surface is not None:
@@ -109,8 +115,8 @@ def install_world_predicates(rb: RuleBase, world: World) -> None:
                 if s2 is not None:
                     yield unify(args[1], Symbol(surface), s2)
 
-    def pairs(test):
-        def handler(rb: RuleBase, args: tuple[Any, ...], s: Substitution):
+    def pairs(test: Callable[[str, str], bool]) -> Handler:
+        def handler(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Solutions:
             names = world.object_names
             for a in _names(walk(args[0], s), names):
                 for b in _names(walk(args[1], s), names):
