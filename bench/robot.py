@@ -9,7 +9,11 @@
   (costmap, sampling, collision checks, IK and the arm collision check included);
 * ``see_pose_ms``: the same for ``((to see) (obj plate-1))``;
 * ``reachable_by_ms``: the same for a fork put down right of the plate with ``(reachable-by pr2)``
-  (the relation designator's own resolution included).
+  (the relation designator's own resolution included);
+* ``tiago_ik_success_rate``, ``tiago_ik_reachable_ms``, ``tiago_ik_reject_us``: the IK figures
+  for TIAGo's arm (``hand_grasping_frame``, the spec's 20 restarts);
+* ``tiago_base_pose_ms`` (and ``tiago_see_pose_ms``, ``tiago_reachable_by_ms``): the designator
+  figures with TIAGo in the same scene (torso at 0.15 m; reach checks raise it).
 
 Run: ``python bench/robot.py [--targets 500] [--runs 50] [--seed 0]``.
 """
@@ -26,42 +30,52 @@ import numpy as np
 from spatial_designators import SpatialReasoner
 from spatial_designators.outputs import native_output_to_stderr
 from spatial_designators.pose import Pose
-from spatial_designators.robot.ik import PR2IK
-from spatial_designators.robot.kinematics import PR2Kinematics
+from spatial_designators.robot.ik import ArmIK
+from spatial_designators.robot.kinematics import RobotKinematics
 from spatial_designators.world import load_scene
 
-SCENE = {
-    "environment": "kitchen",
-    "robot": {"type": "pr2", "base": [0.5, 0.0, 0.0], "torso_height_m": 0.31},
-    "objects": [{"name": "plate-1", "type": "plate", "position": [-0.85, 1.72]}],
+SCENES = {
+    "pr2": {
+        "environment": "kitchen",
+        "robot": {"type": "pr2", "base": [0.5, 0.0, 0.0], "torso_height_m": 0.31},
+        "objects": [{"name": "plate-1", "type": "plate", "position": [-0.85, 1.72]}],
+    },
+    "tiago": {
+        "environment": "kitchen",
+        "robot": {"type": "tiago", "base": [0.5, 0.0, 0.0]},
+        "objects": [{"name": "plate-1", "type": "plate", "position": [-0.85, 1.72]}],
+    },
 }
+SCENE = SCENES["pr2"]
 DESIGNATORS = {
     "base_pose_ms": "((to reach) (obj plate-1))",
     "see_pose_ms": "((to see) (obj plate-1))",
-    "reachable_by_ms": "((right-of plate-1) (near plate-1) (for fork-1) (reachable-by pr2))",
+    "reachable_by_ms": "((right-of plate-1) (near plate-1) (for fork-1) (reachable-by ROBOT))",
 }
+ARM = {"pr2": "right", "tiago": "arm"}
 
 
 def _median_ms(seconds: list[float]) -> float:
     return round(statistics.median(seconds) * 1e3, 4)
 
 
-def bench_ik(targets: int, seed: int) -> dict[str, float]:
-    kin = PR2Kinematics.load()
-    ik = PR2IK(kin)
+def bench_ik(targets: int, seed: int, robot: str = "pr2") -> dict[str, float]:
+    kin = RobotKinematics.for_robot(robot)
+    ik = ArmIK(kin)
+    arm = ARM[robot]
     rng = np.random.default_rng(seed)
     cases = []
     for _ in range(targets):
-        joints = kin.random_arm_configuration("right", rng)
+        joints = kin.random_arm_configuration(arm, rng)
         torso = float(rng.uniform(*kin.torso_limits_m))
-        cases.append((torso, kin.forward("right", joints, torso)))
+        cases.append((torso, kin.forward(arm, joints, torso)))
     solve_s, successes = [], 0
     for torso, target in cases:
         t0 = time.perf_counter()
-        result = ik.solve("right", target, torso, rng=rng)
+        result = ik.solve(arm, target, torso, rng=rng)
         dt = time.perf_counter() - t0
         if result.success:
-            reached = kin.forward("right", result.joint_positions, torso)
+            reached = kin.forward(arm, result.joint_positions, torso)
             if reached.distance_to(target) <= 1e-3 and reached.angle_to(target) <= 1e-2:
                 successes += 1
                 solve_s.append(dt)
@@ -69,7 +83,7 @@ def bench_ik(targets: int, seed: int) -> dict[str, float]:
     for a in np.linspace(0.0, 6.2, 200):
         target = Pose((2.0 * np.cos(a), 2.0 * np.sin(a), 1.0))
         t0 = time.perf_counter()
-        result = ik.solve("right", target, 0.31)
+        result = ik.solve(arm, target, kin.torso_limits_m[1])
         reject_s.append(time.perf_counter() - t0)
         if result.success or result.iterations != 0:
             raise SystemExit(f"unreachable target not rejected: {result}")
@@ -80,14 +94,15 @@ def bench_ik(targets: int, seed: int) -> dict[str, float]:
     }
 
 
-def bench_designators(runs: int, seed: int) -> dict[str, float]:
+def bench_designators(runs: int, seed: int, robot: str = "pr2") -> dict[str, float]:
     out: dict[str, float] = {}
-    with load_scene(SCENE, visual_shapes=False) as world:
+    with load_scene(SCENES[robot], visual_shapes=False) as world:
         reasoner = SpatialReasoner(world, seed=seed)
         t0 = time.perf_counter()
-        reasoner.resolve(DESIGNATORS["base_pose_ms"])  # loads the PR2 model, builds the raster
+        reasoner.resolve(DESIGNATORS["base_pose_ms"])  # loads the robot model, builds the raster
         out["first_base_pose_ms"] = round((time.perf_counter() - t0) * 1e3, 3)
-        for key, text in DESIGNATORS.items():
+        for key, template in DESIGNATORS.items():
+            text = template.replace("ROBOT", robot)
             for _ in range(3):
                 reasoner.resolve(text)  # warm-up
             seconds, candidates = [], []
@@ -112,6 +127,9 @@ def main() -> None:
     args = parser.parse_args()
     result = bench_ik(args.targets, args.seed)
     result.update(bench_designators(args.runs, args.seed))
+    result.update({f"tiago_{k}": v for k, v in bench_ik(args.targets, args.seed, "tiago").items()})
+    tiago = bench_designators(args.runs, args.seed, "tiago")
+    result.update({f"tiago_{k}": v for k, v in tiago.items()})
     result["targets"] = args.targets
     result["runs"] = args.runs
     print(json.dumps(result))

@@ -5,7 +5,8 @@ are warmed up) on the built-in kitchen with the PR2, each run on a freshly loade
 prints one JSON object: the median wall time of the whole scenario (setup of the tableware on
 the counter, 16 placements with find / reach / pick / put-down / stability check) and of its
 designator resolution alone, beside the thesis's figures (16 min 46 s whole run, 3 min 41 s
-for costmaps and sampling; 2012 laptop). Run: ``python bench/table_setting.py``.
+for costmaps and sampling; 2012 laptop). Run: ``python bench/table_setting.py [RUNS] [ROBOT]``
+(ROBOT ``pr2``, the default, or ``tiago``).
 """
 
 from __future__ import annotations
@@ -27,8 +28,8 @@ THESIS_SCENARIO_S = 16 * 60 + 46
 THESIS_RESOLUTION_S = 3 * 60 + 41
 
 
-def run_once(seed: int) -> tuple[float, float, int, bool]:
-    world = load_scene(kitchen_scene())
+def run_once(seed: int, robot: str = "pr2") -> tuple[float, float, int, bool]:
+    world = load_scene(kitchen_scene(robot_type=robot))
     try:
         start = time.perf_counter()
         report = TableSetting(world, TableSettingConfig(sets=4, seed=seed)).run()
@@ -38,12 +39,13 @@ def run_once(seed: int) -> tuple[float, float, int, bool]:
     return seconds, report.resolution_s, len(report.placements), report.success
 
 
-def main(runs: int = 7) -> None:
-    run_once(100)  # warm-up: model loading, first-use caches
-    results = [run_once(seed) for seed in range(runs)]
+def main(runs: int = 7, robot: str = "pr2") -> None:
+    run_once(100, robot)  # warm-up: model loading, first-use caches
+    results = [run_once(seed, robot) for seed in range(runs)]
     scenario = statistics.median(r[0] for r in results)
     resolution = statistics.median(r[1] for r in results)
     out = {
+        "robot": robot,
         "scenario_s": round(scenario, 3),
         "resolution_s": round(resolution, 3),
         "placements": statistics.median(r[2] for r in results),
@@ -61,4 +63,7 @@ def main(runs: int = 7) -> None:
 
 if __name__ == "__main__":
     with native_output_to_stderr():  # pybullet's warnings to stderr: stdout is pure JSON
-        main(int(sys.argv[1]) if len(sys.argv) > 1 else 7)
+        main(
+            int(sys.argv[1]) if len(sys.argv) > 1 else 7,
+            sys.argv[2] if len(sys.argv) > 2 else "pr2",
+        )

@@ -1,7 +1,9 @@
 """spatial_designators: qualitative spatial descriptions of locations resolved to robot poses.
 
-Heavy layers (the pybullet world, the PR2 kinematics) are imported lazily by their subpackages;
-importing this package has no side effects.
+Heavy layers (the pybullet world, the robot kinematics) are imported lazily by their
+subpackages; importing this package has no side effects. Reasoner plug-ins
+(:class:`ReasonerPlugin`, :class:`PluginContext`) are in :mod:`.plugins`; the default ones
+(the robot reasoning) are named there, so the reasoner imports no plug-in.
 """
 
 from __future__ import annotations
@@ -21,12 +23,18 @@ from .errors import (
 from .pose import Pose as Pose
 
 if TYPE_CHECKING:
+    from .plugins import PluginContext as PluginContext
+    from .plugins import ReasonerPlugin as ReasonerPlugin
+    from .plugins import default_plugins as default_plugins
     from .reasoner import Placement as Placement
     from .reasoner import Resolution as Resolution
     from .reasoner import SpatialReasoner as SpatialReasoner
     from .relations.describe import describe as describe
 
 _LAZY = {
+    "PluginContext": "plugins",
+    "ReasonerPlugin": "plugins",
+    "default_plugins": "plugins",
     "SpatialReasoner": "reasoner",
     "Placement": "reasoner",
     "Resolution": "reasoner",

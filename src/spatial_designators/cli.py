@@ -18,10 +18,14 @@ import signal
 import sys
 import threading
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import __version__
 from .errors import DesignatorResolutionError, SpatialDesignatorError
+
+if TYPE_CHECKING:
+    from .reasoner import SpatialReasoner
+    from .world import World
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -40,7 +44,7 @@ def printable(text: object) -> str:
     )
 
 
-def _load_scene(scene: str):
+def _load_scene(scene: str) -> World:
     """A scene file, or the built-in kitchen for the word ``kitchen`` (when no such file)."""
     from pathlib import Path
 
@@ -63,17 +67,15 @@ def _cmd_inspect(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _reasoner(args: argparse.Namespace):
+def _reasoner(args: argparse.Namespace) -> tuple[World, SpatialReasoner]:
     from .reasoner import SpatialReasoner
 
     world = _load_scene(args.scene)
     try:
-        reasoner = SpatialReasoner(world, seed=args.seed)
+        reasoner = SpatialReasoner(world, seed=args.seed, sampler=args.sampler)
     except BaseException:
         world.close()
         raise
-    if args.sampler != "auto":
-        reasoner.resolver.costmaps.choose_sampler = lambda d: args.sampler
     return world, reasoner
 
 
@@ -140,7 +142,15 @@ def _cmd_table_setting(args: argparse.Namespace) -> int:
         from .outputs import OutputFolder
 
         output = OutputFolder(args.out, force=args.force)
-    world = load_scene(args.scene) if args.scene else load_scene(kitchen_scene())
+    if args.scene and args.robot:
+        from .errors import InvalidInputError
+
+        raise InvalidInputError(
+            "--robot sets the robot of the built-in kitchen; a scene file names its own "
+            '("robot": {"type": ...})'
+        )
+    scene = args.scene or kitchen_scene(robot_type=args.robot or "pr2")
+    world = load_scene(scene)
     with world:
         run = TableSetting(
             world,
@@ -251,6 +261,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="set a table for N in projection (the thesis scenario) and report every placement",
     )
     ts.add_argument("--scene", help="scene file (default: the built-in kitchen with the PR2)")
+    ts.add_argument(
+        "--robot",
+        choices=("pr2", "tiago"),
+        help="the robot in the built-in kitchen (default pr2; not with --scene)",
+    )
     ts.add_argument("--sets", type=_positive_int, default=4, help="place settings (1-8)")
     ts.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     ts.add_argument("--sampler", choices=("auto", "random", "priority"), default="auto")
@@ -288,7 +303,11 @@ def _interrupt_once() -> Callable[[], None]:
         raise KeyboardInterrupt
 
     signal.signal(signal.SIGINT, first_interrupt)
-    return lambda: signal.signal(signal.SIGINT, previous)
+
+    def undo() -> None:
+        signal.signal(signal.SIGINT, previous)
+
+    return undo
 
 
 def _run(args: argparse.Namespace) -> int:

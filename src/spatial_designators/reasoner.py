@@ -15,7 +15,9 @@ from __future__ import annotations
 import math
 import time
 import weakref
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -23,13 +25,15 @@ import numpy as np
 from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
 from .errors import DesignatorResolutionError, InvalidInputError, NoCandidatesError
-from .knowledge import Knowledge, knowledge_facts, knowledge_for_world
+from .knowledge import Knowledge, install_knowledge, knowledge_for_world
+from .plugins import PluginContext, ReasonerPlugin, check_plugins, default_plugins
 from .pose import Pose
 from .relations.context import RelationContext
 from .relations.rules import install_relation_rules
 
 if TYPE_CHECKING:
     from .costmaps import LocationCostmap
+    from .typing import SamplerPolicy
     from .world import World
 
 
@@ -46,23 +50,48 @@ class Placement:
         support: The surface under the pose, or None.
         base: When reachability was checked: the robot base pose ``(x, y, yaw)`` (m, rad)
             from which the pose is reached.
-        arm: When reachability was checked: ``"left"`` or ``"right"``.
-        joint_positions: When reachability was checked: the arm's joint values, rad.
+        arm: When reachability was checked: the arm's name in the robot's spec (the PR2:
+            ``"left"`` or ``"right"``; TIAGo: ``"arm"``).
+        joint_positions: When an arm was solved: the torso and arm joint values by the
+            robot's URDF joint names (m, rad), read-only; with the base pose they give the
+            gripper pose by forward kinematics.
     """
 
     pose_in_world: Pose
     support: str | None
     base: tuple[float, float, float] | None = None
-    arm: Literal["left", "right"] | None = None
-    joint_positions: tuple[float, ...] | None = None
+    arm: str | None = None
+    joint_positions: Mapping[str, float] | None = None
+
+    def __post_init__(self) -> None:
+        if self.joint_positions is not None:
+            frozen = MappingProxyType({str(k): float(v) for k, v in self.joint_positions.items()})
+            object.__setattr__(self, "joint_positions", frozen)
 
     @property
     def yaw(self) -> float:
         """The pose's rotation about z, radians."""
         return self.pose_in_world.yaw
 
+    def joint_values(self, joint_names: Iterable[str]) -> tuple[float, ...]:
+        """The values of ``joint_names`` (e.g. an arm's 7 joints) in :attr:`joint_positions`.
+
+        Raises:
+            InvalidInputError: no joint positions, or a name is not among them.
+        """
+        joints = self.joint_positions
+        if joints is None:
+            raise InvalidInputError("this placement carries no joint positions")
+        try:
+            return tuple(joints[n] for n in joint_names)
+        except KeyError as e:
+            raise InvalidInputError(f"joint {e} is not in {sorted(joints)}") from e
+
     def to_json(self) -> dict[str, Any]:
-        """The JSON form; ``"base"`` and ``"arm"`` appear when reachability was checked."""
+        """The JSON form; ``base``, ``arm`` and ``joint_positions`` when reach was checked.
+
+        ``joint_positions`` maps the robot's URDF joint names (torso and arm) to m / rad.
+        """
         out: dict[str, Any] = {
             "position": list(self.pose_in_world.position),
             "orientation": list(self.pose_in_world.orientation),
@@ -73,6 +102,8 @@ class Placement:
             out["base"] = list(self.base)
         if self.arm is not None:
             out["arm"] = self.arm
+        if self.joint_positions is not None:
+            out["joint_positions"] = dict(self.joint_positions)
         return out
 
 
@@ -116,6 +147,10 @@ class SpatialReasoner:
             environments (plus 0.1 m), at the knowledge base's resolution; ``"knowledge"``:
             the knowledge base's ``costmap_size_m`` / ``costmap_origin_m`` (7 x 7 m at
             (-3.5, -3.5) in the thesis).
+        sampler: The sampler of costmap designators without ``(sampler ...)``: ``"auto"``
+            (the rules' choice), ``"random"`` or ``"priority"``.
+        plugins: Plug-ins to install (default: :func:`.plugins.default_plugins`); an empty
+            list installs none.
 
     Thread safety: a reasoner (and its world) may be shared by threads. :meth:`resolve` and
     :meth:`costmap` hold the world's re-entrant lock (:attr:`World.lock
@@ -129,10 +164,15 @@ class SpatialReasoner:
     Attributes:
         resolver: The underlying resolver: register more generators, validators, rules.
         context: Object and surface queries the rules use.
-        robot: The robot designators (``(to reach)``, ``(to see)``) and the
-            ``(reachable-by ROBOT)`` check
-            (:class:`~spatial_designators.robot.designators.RobotReasoning`); its PR2 model
-            loads on the first robot query.
+        plugins: The installed plug-ins by name, in installation order.
+        robot: The plug-in named ``"robot"`` (the robot designators ``(to reach)``,
+            ``(to see)`` and the ``(reachable-by ROBOT)`` check,
+            :class:`~spatial_designators.robot.designators.RobotReasoning`; the robot's
+            model loads on the first robot query), or None when it is not installed.
+
+    Plug-ins (``plugins=``; default :func:`~spatial_designators.plugins.default_plugins`, the
+    robot reasoning) are installed after the relation rules, in order, each with a
+    :class:`~spatial_designators.plugins.PluginContext`: the reasoner imports no plug-in.
     """
 
     def __init__(
@@ -142,6 +182,8 @@ class SpatialReasoner:
         *,
         seed: int | np.random.Generator | None = 0,
         costmap_extent: Literal["world", "knowledge"] = "world",
+        sampler: SamplerPolicy = "auto",
+        plugins: Iterable[ReasonerPlugin] | None = None,
     ) -> None:
         from .world import World
 
@@ -161,30 +203,45 @@ class SpatialReasoner:
             rng=seed,
             max_consecutive_rejections=settings.max_consecutive_rejections,
             refuse_empty=True,  # a spatial description must say something
+            sampler=sampler,
         )
         rb = self.resolver.rule_base
-        rb.remove_module("costmap-defaults")
-        facts = knowledge_facts(self.knowledge)
-        if costmap_extent == "world":
-            facts = [f for f in facts if not f.startswith(("(costmap-size ", "(costmap-origin "))]
-            facts += self._world_extent_facts(settings.costmap_resolution_m)
-        elif costmap_extent != "knowledge":
+        if costmap_extent not in ("world", "knowledge"):
             raise InvalidInputError(
                 f"costmap_extent must be 'world' or 'knowledge', got {costmap_extent!r}"
             )
-        rb.add("\n".join(facts), module="knowledge")
+        size_m, origin_m = (
+            self._world_extent(settings.costmap_resolution_m)
+            if costmap_extent == "world"
+            else (None, None)
+        )
+        install_knowledge(rb, self.knowledge, costmap_size_m=size_m, costmap_origin_m=origin_m)
         self.resolver.costmaps.threshold = settings.costmap_validator_threshold
         self.context = RelationContext(world, self.knowledge)
-        from .world.predicates import install_world_predicates
+        from .relations.world_predicates import install_world_predicates
 
         install_world_predicates(rb, world)
         install_relation_rules(self.resolver, self.context)
         self._notes: weakref.WeakKeyDictionary[Designator, dict[Pose, dict[str, Any]]] = (
             weakref.WeakKeyDictionary()
         )
-        from .robot.designators import install_robot_reasoning
+        chosen = check_plugins(default_plugins() if plugins is None else plugins)
+        ctx = PluginContext(
+            resolver=self.resolver,
+            knowledge=self.knowledge,
+            relations=self.context,
+            world=world,
+            annotate=self.annotate,
+            rng=lambda: self.resolver.rng,
+        )
+        self.plugins: Mapping[str, ReasonerPlugin] = MappingProxyType({p.name: p for p in chosen})
+        for plugin in chosen:
+            plugin.install(ctx)
 
-        self.robot = install_robot_reasoning(self)
+    @property
+    def robot(self) -> Any:
+        """The ``"robot"`` plug-in (robot designators, reachability), or None."""
+        return self.plugins.get("robot")
 
     def annotate(self, designator: Designator, pose: Pose, **info: Any) -> None:
         """Attach facts a validator found about a candidate (e.g. ``base=..., arm=...``).
@@ -198,7 +255,8 @@ class SpatialReasoner:
         """What validators attached to ``pose`` as a candidate of ``designator``'s chain."""
         return dict(self._notes.get(designator.first(), {}).get(pose, {}))
 
-    def _world_extent_facts(self, resolution_m: float) -> list[str]:
+    def _world_extent(self, resolution_m: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The costmap size and origin (m) covering the world's floor plan plus 0.1 m."""
         from .world.extent import environment_extent_xy
 
         xmin, ymin, xmax, ymax = environment_extent_xy(self.world, margin_m=0.1)
@@ -206,7 +264,7 @@ class SpatialReasoner:
         oy = math.floor(ymin / resolution_m) * resolution_m
         width = math.ceil((xmax - ox) / resolution_m) * resolution_m
         height = math.ceil((ymax - oy) / resolution_m) * resolution_m
-        return [f"(costmap-size {width!r} {height!r})", f"(costmap-origin {ox!r} {oy!r})"]
+        return (width, height), (ox, oy)
 
     def _as_designator(
         self, description: DescriptionLike | LocationDesignator
@@ -287,7 +345,9 @@ class SpatialReasoner:
                 seen.add(solution)
                 solutions.append(self.placement(solution, current))
             if len(solutions) < n:
-                current = current.next_solution()  # type: ignore[assignment]
+                nxt = current.next_solution()
+                # a location designator's chain holds location designators only
+                current = nxt if isinstance(nxt, LocationDesignator) else None
         stats = designator.stream.stats if designator.stream is not None else None
         return Resolution(
             designator,

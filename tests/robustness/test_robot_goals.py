@@ -68,7 +68,10 @@ def test_see_and_reach_gives_a_base_that_does_both(world, reasoner, goals):
         )
         grasp = grasp_pose(cup, shoulder).tool_pose_in_world
         reached = kin.forward(
-            placement.arm, placement.joint_positions, TORSO_UP, _base_pose(placement.base)
+            placement.arm,
+            placement.joint_values(kin.arm_joint_names(placement.arm)),
+            TORSO_UP,
+            _base_pose(placement.base),
         )
         assert reached.distance_to(grasp) <= 1e-3
         # the head camera sees the cup from there

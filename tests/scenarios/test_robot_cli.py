@@ -1,4 +1,4 @@
-"""``spatial-designators resolve`` with robot designators on a scene file with a PR2."""
+"""``resolve`` with robot designators (PR2, TIAGo) and ``table-setting --robot``."""
 
 from __future__ import annotations
 
@@ -65,3 +65,36 @@ def test_robot_designator_without_robot_is_bad_input(tmp_path, capsys):
 def test_unknown_goal_is_bad_input(scene_file, capsys):
     assert main(["resolve", scene_file, "((to fly) (obj plate-1))"]) == EXIT_BAD_INPUT
     assert "reach, see" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("robot", ["pr2", "tiago"])
+def test_resolve_json_gives_a_joint_name_map_that_recomputes_the_gripper(tmp_path, capsys, robot):
+    """``joint_positions`` maps URDF joint names to values: with ``base`` they give the grasp."""
+    from spatial_designators.pose import Pose
+    from spatial_designators.robot.kinematics import RobotKinematics
+
+    path = tmp_path / f"{robot}.json"
+    path.write_text(json.dumps({**SCENE, "robot": {"type": robot, "base": [0.5, 0, 0]}}))
+    put = "((right-of plate-1) (near plate-1) (for fork-1) (reachable-by ROBOT))"
+    for designator in ("((to reach) (obj plate-1))", put.replace("ROBOT", robot)):
+        s = _resolve_json(capsys, str(path), designator)["solutions"][0]
+        kin = RobotKinematics.for_robot(robot)
+        joints = s["joint_positions"]
+        assert set(joints) == {kin.torso_joint, *kin.arm_joint_names(s["arm"])}
+        x, y, yaw = s["base"]
+        angles = [joints[n] for n in kin.arm_joint_names(s["arm"])]
+        hand = kin.forward(
+            s["arm"], angles, joints[kin.torso_joint], Pose.from_xyz_yaw(x, y, 0.0, yaw)
+        )
+        assert math.hypot(hand.x + 0.85, hand.y - 1.72) <= 0.3  # at the plate (or beside it)
+
+
+def test_table_setting_with_tiago_from_the_command_line(capsys):
+    assert main(["table-setting", "--robot", "tiago", "--sets", "1", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["success"] and {p["arm"] for p in report["placements"]} == {"arm"}
+
+
+def test_robot_and_scene_together_are_bad_input(scene_file, capsys):
+    assert main(["table-setting", "--scene", scene_file, "--robot", "tiago"]) == EXIT_BAD_INPUT
+    assert "--robot" in capsys.readouterr().err

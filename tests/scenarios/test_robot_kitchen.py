@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import pytest
 
 from spatial_designators import SpatialReasoner
@@ -68,6 +67,11 @@ def _base_pose(base):
     return Pose.from_xyz_yaw(base[0], base[1], 0.0, base[2])
 
 
+def _angles(kin, placement):
+    """The solved arm's 7 joint angles from the placement's joint name map."""
+    return placement.joint_values(kin.arm_joint_names(placement.arm))
+
+
 def _assert_base_free(world, kin, base):
     report = world.robot_collisions(base=base, joint_positions=_park(kin))
     assert not report.collides("environment", "object"), report.penetrating()
@@ -76,12 +80,10 @@ def _assert_base_free(world, kin, base):
 def _assert_tool_reaches(world, kin, placement, tool_target: Pose, allowed=()):
     """FK of the reported joints within 1 mm (and 0.01 rad) of the target; arm collision-free."""
     arm, base = placement.arm, placement.base
-    reached = kin.forward(arm, placement.joint_positions, TORSO_UP, _base_pose(base))
+    reached = kin.forward(arm, _angles(kin, placement), TORSO_UP, _base_pose(base))
     assert reached.distance_to(tool_target) <= 1e-3
     assert reached.angle_to(tool_target) <= 1e-2
-    joints = _park(kin) | dict(
-        zip(kin.arm_joint_names(arm), placement.joint_positions, strict=True)
-    )
+    joints = _park(kin) | dict(zip(kin.arm_joint_names(arm), _angles(kin, placement), strict=True))
     report = world.robot_collisions(base=base, joint_positions=joints)
     bad = [c for c in report.penetrating("environment", "object") if c.body not in allowed]
     assert not bad, bad
@@ -132,7 +134,7 @@ def test_reach_a_point_position_only(world, reasoner):
     placement = result.solutions[0]
     kin = reasoner.robot.kinematics
     reached = kin.forward(
-        placement.arm, placement.joint_positions, TORSO_UP, _base_pose(placement.base)
+        placement.arm, _angles(kin, placement), TORSO_UP, _base_pose(placement.base)
     )
     assert math.dist(reached.position, (0.5, -0.5, 0.9)) <= 1e-3
     assert result.rejections.get("robot-location-on-floor") == 1  # the (pose P) grounding
@@ -231,7 +233,7 @@ def test_resolution_is_reproducible_with_a_seed(world):
     a = SpatialReasoner(world, seed=11).resolve("((to reach) (obj plate-1))").solutions[0]
     b = SpatialReasoner(world, seed=11).resolve("((to reach) (obj plate-1))").solutions[0]
     assert a.base == b.base and a.arm == b.arm
-    np.testing.assert_allclose(a.joint_positions, b.joint_positions)
+    assert a.joint_positions == b.joint_positions
 
 
 def test_pick_a_cup_then_put_it_next_to_the_plate():
@@ -246,7 +248,7 @@ def test_pick_a_cup_then_put_it_next_to_the_plate():
         reach = reasoner.resolve([("to", "reach"), ("obj", cup)]).solutions[0]
         w.set_robot_base(reach.base)
         names = kin.arm_joint_names(reach.arm)
-        w.set_joint_positions(dict(zip(names, reach.joint_positions, strict=True)))
+        w.set_joint_positions(dict(zip(names, _angles(kin, reach), strict=True)))
         tool_frame = kin.tool_frame_name(reach.arm)
         w.attach("cup-1", tool_frame)
         object_in_tool = w.robot_link_pose(tool_frame).inverse() @ w.object_pose("cup-1")
@@ -254,7 +256,7 @@ def test_pick_a_cup_then_put_it_next_to_the_plate():
             "((right-of plate-1) (near plate-1) (for cup-1) (reachable-by pr2))"
         ).solutions[0]
         assert put.arm == reach.arm and put.support == "kitchen_island_surface"
-        tool = kin.forward(put.arm, put.joint_positions, TORSO_UP, _base_pose(put.base))
+        tool = kin.forward(put.arm, _angles(kin, put), TORSO_UP, _base_pose(put.base))
         placed = tool @ object_in_tool  # a cup may turn about its axis: same place, other yaw
         assert math.dist(placed.position, put.pose_in_world.position) <= 1e-3
         up = placed.matrix()[:3, 2]

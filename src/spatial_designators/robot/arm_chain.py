@@ -1,8 +1,8 @@
-"""One PR2 arm as a small Pinocchio model: the torso lift joint plus the seven arm joints.
+"""One arm as a small Pinocchio model: the torso lift joint plus the seven arm joints.
 
-Every other joint of the PR2 is locked at its neutral value by ``pinocchio.buildReducedModel``,
-which leaves a chain ``torso_lift_joint, <arm> x 7`` whose configuration has ``nq = 10`` and
-``nv = 8``: the two continuous joints (forearm roll, wrist roll) are stored as
+Every other joint of the robot is locked at its neutral value by ``pinocchio.buildReducedModel``,
+which leaves a chain ``torso_lift_joint, <arm> x 7`` with ``nv = 8``; continuous joints (the
+PR2's forearm and wrist rolls: ``nq = 10``; TIAGo has none: ``nq = 8``) are stored as
 ``(cos, sin)`` pairs in ``q`` but have one velocity each. :class:`ArmChain` converts between the
 caller's seven joint angles (radians) and that representation, so the rest of the library never
 sees it. The frame of every pose is the robot base frame (``base_footprint``, the model's root).
@@ -27,7 +27,7 @@ ARM_JOINT_SUFFIXES: tuple[str, ...] = (
     "wrist_flex_joint",
     "wrist_roll_joint",
 )
-"""The seven arm joints from the shoulder outwards, without the ``l_`` / ``r_`` prefix."""
+"""The PR2's seven arm joints from the shoulder outwards, without the ``l_`` / ``r_`` prefix."""
 
 TORSO_JOINT = "torso_lift_joint"
 
@@ -44,7 +44,7 @@ class ArmSpec:
     """Names and joint limits of one arm.
 
     Attributes:
-        arm: ``"left"`` or ``"right"``.
+        arm: The arm's name (the PR2: ``"left"`` or ``"right"``).
         joint_names: The seven URDF joint names, shoulder outwards.
         tool_frame: The URDF frame of the tool point between the fingertips.
         lower_rad: Lower joint limits, shape (7,), radians; ``-inf`` for continuous joints.
@@ -81,21 +81,43 @@ class ArmChain:
             shoulder pan joint to the wrist roll joint, shape (6,), m (fixed by the URDF).
     """
 
-    def __init__(self, full_model: pin.Model, arm: str, prefix: str, tool_frame: str) -> None:
-        names = tuple(prefix + s for s in ARM_JOINT_SUFFIXES)
-        for name in (TORSO_JOINT, *names):
+    def __init__(
+        self,
+        full_model: pin.Model,
+        arm: str,
+        joints: str | tuple[str, ...],
+        tool_frame: str,
+        torso_joint: str = TORSO_JOINT,
+    ) -> None:
+        """Build the chain of ``arm`` from the full model.
+
+        Args:
+            full_model: The robot's full fixed-base model.
+            arm: The arm's name.
+            joints: The seven arm joint names, shoulder outwards; a string is a PR2 prefix
+                (``"l_"`` / ``"r_"``) put before :data:`ARM_JOINT_SUFFIXES`.
+            tool_frame: The frame IK targets, rigidly attached to the last arm joint.
+            torso_joint: The prismatic torso lift joint kept in the chain.
+        """
+        names = tuple(joints + s for s in ARM_JOINT_SUFFIXES) if isinstance(joints, str) else joints
+        if len(names) != 7:
+            raise KinematicsError(f"arm '{arm}' needs 7 joints, got {len(names)}: {names}")
+        for name in (torso_joint, *names):
             if not full_model.existJointName(name):
                 raise KinematicsError(f"the robot model has no joint '{name}'")
         if not full_model.existFrame(tool_frame):
             raise KinematicsError(f"the robot model has no frame '{tool_frame}'")
-        keep = {full_model.getJointId(n) for n in (TORSO_JOINT, *names)}
+        keep = {full_model.getJointId(n) for n in (torso_joint, *names)}
         locked = [j for j in range(1, full_model.njoints) if j not in keep]
         self.model: pin.Model = pin.buildReducedModel(full_model, locked, pin.neutral(full_model))
         self.data: pin.Data = self.model.createData()
         self.tool_frame_id: int = self.model.getFrameId(tool_frame)
 
         joint_ids = [self.model.getJointId(n) for n in names]
-        if [self.model.joints[j].idx_v for j in joint_ids] != list(range(1, 8)):
+        torso_id = self.model.getJointId(torso_joint)
+        if self.model.joints[torso_id].idx_v != 0 or [
+            self.model.joints[j].idx_v for j in joint_ids
+        ] != list(range(1, 8)):
             raise KinematicsError(f"unexpected joint order in the reduced {arm} arm model")
         continuous = np.array(
             [self.model.joints[j].nq == 2 and self.model.joints[j].nv == 1 for j in joint_ids]

@@ -1,11 +1,12 @@
-"""A geometric bound on how far one PR2 arm reaches, to reject targets in microseconds.
+"""A geometric bound on how far one robot arm reaches, to reject targets in microseconds.
 
 The origin of each revolute joint lies on its axis, so the distance between the origins of two
 consecutive joints is fixed by the URDF whatever the joint angles. By the triangle inequality
 the wrist centre (origin of the wrist-roll joint) is therefore never farther from the shoulder
 (origin of the shoulder-pan joint) than the sum of those distances: 0.1 + 0.4 + 0.321 =
-0.821 m on the PR2. A sharper necessary condition uses the shoulder-lift origin, which moves on
-a circle of radius 0.1 m about the pan axis: the wrist is within 0.721 m of that circle.
+0.821 m on the PR2 (0.7593 m on TIAGo). A sharper necessary condition uses the shoulder-lift
+origin, which moves on a circle about the pan axis (radius 0.1 m on the PR2, 0.1261 m on TIAGo):
+the wrist is within 0.721 m (TIAGo: 0.6295 m) of that circle.
 
 All positions are in the robot base frame (``base_footprint``), metres.
 """
@@ -19,6 +20,10 @@ import numpy as np
 import pinocchio as pin
 
 from .arm_chain import ArmChain
+
+
+def _xyz(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 @dataclass(frozen=True)
@@ -68,11 +73,11 @@ class ArmReach:
         axial = float(d @ pan_axis)
         radius = float(np.linalg.norm(d - axial * pan_axis))
         lengths = chain.segment_lengths_m
-        wrist_in_tool = tuple(float(v) for v in chain.wrist_in_tool)
+        wrist_in_tool = _xyz(chain.wrist_in_tool)
         return cls(
-            shoulder_at_zero_torso=tuple(float(v) for v in shoulder0),
-            torso_axis=tuple(float(v) for v in torso_axis),
-            pan_axis=tuple(float(v) for v in pan_axis),
+            shoulder_at_zero_torso=_xyz(shoulder0),
+            torso_axis=_xyz(torso_axis),
+            pan_axis=_xyz(pan_axis),
             lift_radius_m=radius,
             lift_axial_m=axial,
             shoulder_to_wrist_m=float(lengths.sum()),

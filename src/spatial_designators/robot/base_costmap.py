@@ -1,4 +1,4 @@
-"""Costmaps of robot base poses: where the PR2 may stand to reach or see a target.
+"""Costmaps of robot base poses: where a robot may stand to reach or see a target.
 
 The cost functions of a ``(to reach)`` / ``(to see)`` designator (cram-reference 7.1, 7.2),
 all in the world frame, metres:
@@ -10,11 +10,13 @@ all in the world frame, metres:
 * **free floor** (score 15): 1 where the base centre keeps ``padding_m`` from every piece of
   furniture, else 0. The furniture footprint is the union of the (x, y) projections of the
   environments' collision boxes that overlap the height band
-  ``[FLOOR_CLEARANCE_M, OBSTACLE_TOP_M]`` (the floor itself does not count), rasterised on the
+  ``[FLOOR_CLEARANCE_M, obstacle_top_m]`` (the robot spec's; the floor itself does not
+  count), rasterised on the
   costmap grid and dilated by ``padding_m``. The padding is the knowledge base's
   ``manipulation_padding_m`` for reach and ``costmap_padding_m`` for see (0.38 m both, CRAM's
-  values): more than the PR2 base's half width (0.334 m), less than its circumscribed radius
-  (0.47 m), so the footprint's corners can still touch furniture at some yaws; the collision
+  values; a robot spec's ``base_padding_m`` replaces them, TIAGo's 0.34 m): more than the PR2
+  base's half width (0.334 m), less than its circumscribed radius (0.47 m), so the
+  footprint's corners can still touch furniture at some yaws; the collision
   validator checks the real footprint at the sampled yaw. The raster is the expensive part
   (tens of ms at 1 cm): :class:`FloorOccupancy` computes it once per environment set, grid
   and padding, and a costmap evaluates it only on its window (a slice);
@@ -94,14 +96,18 @@ class BaseRing:
 
 
 def goals_ring(
-    settings: GlobalSettings, goals: Sequence[str], centre_xy_m: tuple[float, float]
+    settings: GlobalSettings,
+    goals: Sequence[str],
+    centre_xy_m: tuple[float, float],
+    padding_m: float | None = None,
 ) -> BaseRing:
     """The base ring of a robot designator's goals around ``centre_xy_m`` (m).
 
     One goal: its ring (reach: ``reach_minimal_distance_m`` to ``in_reach_distance_m``,
     padding ``manipulation_padding_m``; see: up to ``visibility_costmap_size_m``, padding
     ``costmap_padding_m``). Several goals: the intersection of their rings (concentric, so an
-    annulus) and the largest padding.
+    annulus) and the largest padding. ``padding_m`` (the robot spec's ``base_padding_m``)
+    replaces the knowledge base's paddings.
 
     Raises:
         NoCandidatesError: the goals' rings do not overlap (a knowledge base that puts the
@@ -120,13 +126,15 @@ def goals_ring(
             f"the base rings of the goals {', '.join(goals)} do not overlap "
             f"(from {min_m:g} m to {max_m:g} m)"
         )
-    return BaseRing(centre_xy_m, max_m, min_m, max(r[2] for r in chosen))
+    padding = max(r[2] for r in chosen) if padding_m is None else float(padding_m)
+    return BaseRing(centre_xy_m, max_m, min_m, padding)
 
 
-def furniture_boxes_xy(world: World) -> list[np.ndarray]:
+def furniture_boxes_xy(world: World, obstacle_top_m: float = OBSTACLE_TOP_M) -> list[np.ndarray]:
     """The (x, y) corners ``(8, 2)`` of every environment collision box in the robot's way.
 
-    A box counts when its vertical extent overlaps ``[FLOOR_CLEARANCE_M, OBSTACLE_TOP_M]``.
+    A box counts when its vertical extent overlaps ``[FLOOR_CLEARANCE_M, obstacle_top_m]``
+    (m; the robot spec's ``obstacle_top_m``, the PR2's 1.7 m by default).
     """
     out: list[np.ndarray] = []
     for env_name in world.environments:
@@ -138,7 +146,7 @@ def furniture_boxes_xy(world: World) -> list[np.ndarray]:
                 corners = box.corners()
                 if corners[:, 2].max() <= FLOOR_CLEARANCE_M:
                     continue
-                if corners[:, 2].min() >= OBSTACLE_TOP_M:
+                if corners[:, 2].min() >= obstacle_top_m:
                     continue
                 out.append(corners[:, :2])
     return out
@@ -166,19 +174,24 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
     return np.asarray(lower[:-1] + upper[:-1], dtype=float)
 
 
-def footprint_raster(world: World, grid: Grid) -> np.ndarray:
+def footprint_raster(
+    world: World, grid: Grid, obstacle_top_m: float = OBSTACLE_TOP_M
+) -> np.ndarray:
     """The furniture footprint on ``grid``: bool ``grid.shape``, True where a cell is covered.
 
     Each box's footprint is the convex hull of its corners' (x, y), rasterised on the cells of
     its bounding window only (cell centres inside the hull count).
     """
     occupied = np.zeros(grid.shape, dtype=bool)
-    for corners in furniture_boxes_xy(world):
+    for corners in furniture_boxes_xy(world, obstacle_top_m):
         hull = _convex_hull(corners)
         if len(hull) < 3:
             continue
         fn = PolygonCost.from_sequence(hull, name="furniture")
-        window = grid.window(*fn.bounds())  # type: ignore[misc]
+        bounds = fn.bounds()
+        if bounds is None:  # a polygon is always bounded; kept for the type checker
+            continue
+        window = grid.window(*bounds)
         if window.size == 0:
             continue
         occupied[grid.slices_of(window)] |= fn.evaluate(window) > 0.0
@@ -197,18 +210,24 @@ class FloorOccupancy:
         self._world = world
         self._cache: dict[tuple[object, ...], PaddedOccupancyCost] = {}
 
-    def free_floor(self, grid: Grid, padding_m: float) -> PaddedOccupancyCost:
-        """1 on the floor cells whose centre keeps ``padding_m`` (m) from furniture, else 0."""
+    def free_floor(
+        self, grid: Grid, padding_m: float, obstacle_top_m: float = OBSTACLE_TOP_M
+    ) -> PaddedOccupancyCost:
+        """1 on the floor cells whose centre keeps ``padding_m`` (m) from furniture, else 0.
+
+        Furniture is what overlaps the height band up to ``obstacle_top_m`` (m).
+        """
         key = (
             self._world.environments,
             grid.origin_xy_m,
             grid.resolution_m,
             grid.shape,
             float(padding_m),
+            float(obstacle_top_m),
         )
         fn = self._cache.get(key)
         if fn is None:
-            raster = footprint_raster(self._world, grid)
+            raster = footprint_raster(self._world, grid, obstacle_top_m)
             fn = PaddedOccupancyCost(
                 raster,
                 grid,
@@ -253,14 +272,14 @@ def preference_function(centre_xy_m: Sequence[float]) -> GaussianCost:
 
 
 def base_functions(
-    ring: BaseRing, grid: Grid, occupancy: FloorOccupancy
+    ring: BaseRing, grid: Grid, occupancy: FloorOccupancy, obstacle_top_m: float = OBSTACLE_TOP_M
 ) -> tuple[CostFunction, ...]:
     """All cost functions of a base costmap around ``ring``'s centre on ``grid``."""
     outer, inner = ring_functions(ring)
     return (
         outer,
         inner,
-        occupancy.free_floor(grid, ring.padding_m),
+        occupancy.free_floor(grid, ring.padding_m, obstacle_top_m),
         preference_function(ring.centre_xy_m),
     )
 
@@ -272,10 +291,16 @@ def base_costmap(
     orientation_samples: int,
     orientation_step_rad: float,
     workspace: Workspace | None = None,
+    *,
+    obstacle_top_m: float = OBSTACLE_TOP_M,
 ) -> LocationCostmap:
-    """A complete base costmap (functions, height 0, facing yaws) built without the rules."""
+    """A complete base costmap: the functions, height 0, yaws facing the ring's centre.
+
+    The one way base costmaps are built (robot designators get it through one rule, the
+    put-down check directly). ``obstacle_top_m``: see :func:`furniture_boxes_xy`.
+    """
     cm = LocationCostmap(grid, name="robot-base", workspace=workspace)
-    for fn in base_functions(ring, grid, occupancy):
+    for fn in base_functions(ring, grid, occupancy, obstacle_top_m):
         cm.add_function(fn)
     cm.add_height_generator(constant_height_generator(0.0))
     cm.add_orientation_generator(

@@ -1,9 +1,12 @@
-"""Grasps: where the PR2's tool frame goes to hold an object (world frame, metres, radians).
+"""Grasps: where a robot's tool frame goes to hold an object (world frame, metres, radians).
 
-The tool frame (``l_gripper_tool_frame`` / ``r_gripper_tool_frame``) sits between the
-fingertips with x pointing out of the gripper and the fingers closing along y. Its wrist-roll
-joint turns about that x axis and is continuous, so a rotation of a grasp about the tool's x
-axis costs the arm nothing: only the approach direction and the grasp point matter.
+The poses are written for a tool frame between the fingertips with x pointing out of the
+gripper and the fingers closing along y (the PR2's ``l_gripper_tool_frame`` /
+``r_gripper_tool_frame``); a robot's :class:`~.specs.GraspDescription` appends its own rotation
+(TIAGo's Hey5 closes along tool z: Rx(-pi/2)) and sets the opening and the top-grasp height. The
+PR2's wrist roll is continuous, so a rotation of a grasp about the tool's x axis costs its arm
+nothing; a limited wrist roll (TIAGo) is offered the grasp turned a half turn too (``rolls_rad``,
+applied by the reach checker).
 
 Two grasps, chosen from the object's bounding box (``box_in_world``):
 
@@ -40,6 +43,7 @@ from .typing import GraspKind
 
 if TYPE_CHECKING:
     from ..world.geometry import OrientedBox
+    from .specs import GraspDescription
 
 GRIPPER_OPENING_M = 0.085
 """Largest object width between the PR2's open fingers, m."""
@@ -93,12 +97,14 @@ def _horizontal_axes(box: OrientedBox) -> tuple[np.ndarray, np.ndarray, float, f
     return ai, aj, float(2 * half[i]), float(2 * half[j]), height
 
 
-def grasp_kind(box: OrientedBox) -> GraspKind:
-    """The grasp suited to an object with bounding box ``box`` (see the module docstring)."""
+def grasp_kind(box: OrientedBox, hand: GraspDescription | None = None) -> GraspKind:
+    """The grasp suited to an object with bounding box ``box`` (see the module docstring).
+
+    ``hand`` gives the gripper opening (default: the PR2's ``GRIPPER_OPENING_M``).
+    """
+    opening = GRIPPER_OPENING_M if hand is None else hand.opening_m
     _, _, ei, ej, height = _horizontal_axes(box)
-    return (
-        "side" if height >= SIDE_GRASP_MIN_HEIGHT_M and min(ei, ej) <= GRIPPER_OPENING_M else "top"
-    )
+    return "side" if height >= SIDE_GRASP_MIN_HEIGHT_M and min(ei, ej) <= opening else "top"
 
 
 def top_grasp_orientation(closing_yaw_rad: float) -> Quaternion:
@@ -106,26 +112,43 @@ def top_grasp_orientation(closing_yaw_rad: float) -> Quaternion:
     return quaternion_multiply(_yaw_q(closing_yaw_rad), _TOP_DOWN)
 
 
-def grasp_pose(box: OrientedBox, approach_from_xy: tuple[float, float]) -> Grasp:
+def grasp_pose(
+    box: OrientedBox,
+    approach_from_xy: tuple[float, float],
+    hand: GraspDescription | None = None,
+) -> Grasp:
     """The grasp of an object with world bounding box ``box`` by an arm at ``approach_from_xy``.
 
     Args:
         box: The object's bounding box in the world (e.g. ``WorldObject.box_in_world``).
         approach_from_xy: Where the arm comes from (its shoulder's x, y), m.
+        hand: The robot's hand (opening, top-grasp height, tool rotation); default the PR2's.
     """
+    grasp = _grasp_pose(box, approach_from_xy, hand)
+    if hand is None or hand.tool_rotation_xyzw == (0.0, 0.0, 0.0, 1.0):
+        return grasp
+    turned = grasp.tool_pose_in_world @ Pose(orientation=hand.tool_rotation_xyzw)
+    return Grasp(grasp.kind, turned)
+
+
+def _grasp_pose(
+    box: OrientedBox, approach_from_xy: tuple[float, float], hand: GraspDescription | None
+) -> Grasp:
+    opening = GRIPPER_OPENING_M if hand is None else hand.opening_m
+    top_min = TOP_GRASP_MIN_HEIGHT_M if hand is None else hand.top_grasp_min_height_m
     centre = np.asarray(box.center.position, dtype=float)
     ai, aj, ei, ej, height = _horizontal_axes(box)
     ax, ay = float(approach_from_xy[0]), float(approach_from_xy[1])
     to_object = centre[:2] - (ax, ay)
     approach_yaw = math.atan2(to_object[1], to_object[0])
-    if grasp_kind(box) == "side":
+    if grasp_kind(box, hand) == "side":
         z = centre[2] + (SIDE_GRASP_HEIGHT_FRACTION - 0.5) * height
         pitched = quaternion_multiply(
             _yaw_q(approach_yaw), quaternion_from_axis_angle((0.0, 1.0, 0.0), SIDE_GRASP_PITCH_RAD)
         )
         return Grasp("side", Pose((centre[0], centre[1], z), pitched))
-    top = float(centre[2] + max(0.5 * height, TOP_GRASP_MIN_HEIGHT_M - 0.5 * height))
-    if min(ei, ej) > GRIPPER_OPENING_M:  # a rim grasp at the rim point nearest the arm
+    top = float(centre[2] + max(0.5 * height, top_min - 0.5 * height))
+    if min(ei, ej) > opening:  # a rim grasp at the rim point nearest the arm
         radius = 0.5 * min(ei, ej) - RIM_INSET_M
         d = float(np.linalg.norm(to_object))
         toward_arm = -to_object / d if d > 1e-9 else np.array([-1.0, 0.0])

@@ -1,4 +1,4 @@
-"""Inverse kinematics of one PR2 arm (torso fixed) by damped least squares on Pinocchio.
+"""Inverse kinematics of one robot arm (torso fixed) by damped least squares on Pinocchio.
 
 Each attempt iterates full Gauss-Newton steps ``dq = J^T (J J^T + lambda I)^-1 e`` and clamps
 the joints to their limits; a 6D target uses the tool frame's LOCAL Jacobian with the LOCAL
@@ -25,7 +25,7 @@ import pinocchio as pin
 from ..errors import InvalidInputError
 from ..pose import Pose
 from .arm_chain import ArmChain, read_only_array
-from .kinematics import Arm, PR2Kinematics, as_joint_vector, check_arm
+from .kinematics import Arm, RobotKinematics, as_joint_vector
 
 _solve = np.linalg.solve  # public API only; numpy's private gufunc would save ~3 us a step
 
@@ -99,16 +99,19 @@ class IKResult:
     reason: str = field(default="converged")
 
 
-class PR2IK:
-    """IK solver for both arms of a :class:`PR2Kinematics`; owns its Pinocchio work data.
+class ArmIK:
+    """IK solver for every arm of a :class:`RobotKinematics`; owns its Pinocchio work data.
 
-    One instance must not be used from several threads at once.
+    Without ``options`` the solver uses :class:`IKOptions` with the robot spec's
+    ``ik_max_restarts`` (the PR2: the default 10; TIAGo: 20). One instance must not be used
+    from several threads at once.
     """
 
-    def __init__(self, kinematics: PR2Kinematics, options: IKOptions | None = None) -> None:
+    def __init__(self, kinematics: RobotKinematics, options: IKOptions | None = None) -> None:
         self.kinematics = kinematics
-        self.options = options if options is not None else IKOptions()
-        self._data = {arm: kinematics.chain(arm).model.createData() for arm in ("left", "right")}
+        restarts = kinematics.spec.ik_max_restarts
+        self.options = options if options is not None else IKOptions(max_restarts=restarts)
+        self._data = {arm: kinematics.chain(arm).model.createData() for arm in kinematics.arm_names}
 
     def solve(
         self,
@@ -124,7 +127,7 @@ class PR2IK:
         """Find arm joint angles putting ``arm``'s tool frame at ``target_pose`` (6D).
 
         Args:
-            arm: ``"left"`` or ``"right"``.
+            arm: One of the robot's arms (the PR2: ``"left"`` or ``"right"``).
             target_pose: Desired tool frame pose in the base frame, or in the world if
                 ``base_pose_in_world`` is given.
             torso_height_m: Torso lift joint position, m, within the URDF limits.
@@ -179,7 +182,7 @@ class PR2IK:
         options: IKOptions | None,
     ) -> IKResult:
         opts = self.options if options is None else options
-        chain = self.kinematics.chain(check_arm(arm))
+        chain = self.kinematics.chain(arm)
         torso = self.kinematics.check_torso_height(torso_height_m)
         warm = None if initial is None else as_joint_vector(initial, "initial")
         reach = self.kinematics.reach(arm)
@@ -245,6 +248,10 @@ class PR2IK:
             f"{opts.max_iterations} iterations (best position error {best[1]:.4f} m, "
             f"angle error {best[2]:.4f} rad)",
         )
+
+
+PR2IK = ArmIK
+"""The former name of :class:`ArmIK` (it solves any robot's arms)."""
 
 
 def _iterate_pose(

@@ -9,34 +9,44 @@ from pathlib import Path
 from ..errors import ModelLoadError
 
 _ERD = "example-robot-data"
-_PR2_URDF_SUFFIX = "robots/pr2_description/urdf/pr2.urdf"
+_PR2_URDF_SUFFIX = "pr2_description/urdf/pr2.urdf"
 
 
 @cache
+def distribution_robots_dir(distribution: str, urdf_suffix: str) -> Path:
+    """Return the ``robots`` folder of ``distribution`` that holds ``robots/<urdf_suffix>``.
+
+    Raises:
+        ModelLoadError: the distribution is not installed or does not ship that file.
+    """
+    try:
+        dist = importlib.metadata.distribution(distribution)
+    except importlib.metadata.PackageNotFoundError as e:
+        raise ModelLoadError(
+            f"the '{distribution}' distribution is not installed; pip install {distribution}"
+        ) from e
+    wanted = "robots/" + urdf_suffix
+    for f in dist.files or ():
+        if str(f).replace("\\", "/").endswith(wanted):
+            urdf = Path(str(dist.locate_file(f)))
+            if urdf.is_file():
+                # .../robots/<suffix> -> .../robots
+                return urdf.parents[len(Path(urdf_suffix).parts) - 1]
+    raise ModelLoadError(f"'{distribution}' is installed but ships no {wanted}")
+
+
 def example_robot_data_robots_dir() -> Path:
     """Return the ``robots`` folder of the installed example-robot-data distribution.
 
     Raises:
         ModelLoadError: the distribution is not installed or ships no PR2 URDF.
     """
-    try:
-        dist = importlib.metadata.distribution(_ERD)
-    except importlib.metadata.PackageNotFoundError as e:
-        raise ModelLoadError(
-            f"the '{_ERD}' distribution is not installed; pip install {_ERD}"
-        ) from e
-    for f in dist.files or ():
-        if str(f).replace("\\", "/").endswith(_PR2_URDF_SUFFIX):
-            urdf = Path(str(dist.locate_file(f)))
-            if urdf.is_file():
-                # .../robots/pr2_description/urdf/pr2.urdf -> .../robots
-                return urdf.parents[2]
-    raise ModelLoadError(f"'{_ERD}' is installed but ships no {_PR2_URDF_SUFFIX}")
+    return distribution_robots_dir(_ERD, _PR2_URDF_SUFFIX)
 
 
 def pr2_urdf_path() -> Path:
     """Return the path of the PR2 URDF of the installed example-robot-data distribution."""
-    return example_robot_data_robots_dir() / "pr2_description" / "urdf" / "pr2.urdf"
+    return example_robot_data_robots_dir() / _PR2_URDF_SUFFIX
 
 
 def pr2_package_dirs() -> list[Path]:

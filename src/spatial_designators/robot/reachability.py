@@ -1,20 +1,23 @@
-"""Can the PR2 reach a tool target from a base pose? IK plus collision checks in the world.
+"""Can a robot reach a tool target from a base pose? IK plus collision checks in the world.
 
 A :class:`ReachChecker` answers, for a base pose ``(x, y, yaw)`` (m, m, rad, world frame) and
-the robot's current torso height:
+the torso heights of the robot's spec (``torso_heights_m``; none: the world's current torso
+height, as for the PR2):
 
-1. **base**: the robot at the base pose, both arms in the park posture (:data:`PR2_PARK`, the
-   ``pr2_tuck_arms`` tucked configuration: the robot drives with tucked arms), penetrates
-   neither the environment nor an object (touching is allowed, e.g. the floor); what it holds
-   is left to the arm check;
-2. **arm**: for each allowed arm, nearest shoulder first: the shoulder-to-wrist distance bound
-   rejects far targets in microseconds, then damped least-squares IK (Pinocchio) puts the tool
-   frame on the target (6D, or the position only), then the robot with that arm configuration
-   and the other arm parked must not penetrate the environment or an object, except the
-   objects the gripper holds or grasps (their contacts are expected).
+1. **base**: the robot at the base pose, every arm in its spec's park posture (the PR2:
+   :data:`PR2_PARK`, the ``pr2_tuck_arms`` tucked configuration: the robot drives with tucked
+   arms), penetrates neither the environment nor an object (touching is allowed, e.g. the
+   floor); what it holds is left to the arm check;
+2. **arm**: for each allowed arm, nearest shoulder first, and each torso height: the
+   shoulder-to-wrist distance bound rejects far targets in microseconds, then damped
+   least-squares IK (Pinocchio) puts the tool frame on the target (6D, or the position only;
+   for a grasp, each of the hand's ``rolls_rad`` about the approach axis), then the robot with
+   that arm configuration and the other arms parked must not penetrate the environment or an
+   object, except the objects the gripper holds or grasps (their contacts are expected).
 
 Every check puts the robot back (base and joints): the world is left exactly as it was.
-:func:`search_base` samples base poses from a base costmap until one passes, with bounded work.
+:func:`.put_down.search_base` samples base poses from a base costmap until one passes, with
+bounded work.
 """
 
 from __future__ import annotations
@@ -22,28 +25,24 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from ..costmaps import LocationCostmap, RandomSampler
-from ..errors import InvalidDistributionError
-from ..pose import Pose
+from ..pose import Pose, quaternion_from_axis_angle
+from .pr2 import PR2_LEFT_PARK, PR2_RIGHT_PARK
 
 if TYPE_CHECKING:
     from ..world import World
-    from .ik import PR2IK, IKOptions
-    from .kinematics import Arm, PR2Kinematics
+    from .ik import ArmIK, IKOptions
+    from .kinematics import RobotKinematics
     from .typing import BaseXYYaw
 
 ARM_ATTEMPTS = 2
-"""IK solutions tried per arm and base pose when the first one collides."""
+"""IK solutions tried per arm, torso height, roll and base pose when the first one collides."""
 
-PR2_PARK: Mapping[str, tuple[float, ...]] = {
-    "right": (-0.023593, 1.1072800, -1.5566882, -2.124408, -1.4175, -1.8417, 0.21436),
-    "left": (0.06024, 1.248526, 1.789070, -1.683386, -1.7343417, -0.0962141, -0.0864407),
-}
-"""The arms' park (tucked) joint angles, shoulder outwards, rad (``pr2_tuck_arms``)."""
+PR2_PARK: Mapping[str, tuple[float, ...]] = {"right": PR2_RIGHT_PARK, "left": PR2_LEFT_PARK}
+"""The PR2 arms' park (tucked) joint angles, shoulder outwards, rad (``pr2_tuck_arms``)."""
 
 
 @dataclass(frozen=True)
@@ -53,10 +52,26 @@ class ToolTarget:
     Attributes:
         pose_in_world: The tool frame pose (6D target), or None.
         position_in_world: The tool frame origin (position-only target), m, or None.
+        rolls_rad: Turns of ``pose_in_world`` about the tool x axis that serve equally (a
+            grasp by a hand symmetric under them), tried in order, rad.
     """
 
     pose_in_world: Pose | None = None
     position_in_world: tuple[float, float, float] | None = None
+    rolls_rad: tuple[float, ...] = (0.0,)
+
+    def rolled(self) -> list[ToolTarget]:
+        """The target once per roll (the target itself for a roll of 0)."""
+        if self.pose_in_world is None:
+            return [self]
+        out = []
+        for roll in self.rolls_rad:
+            if roll == 0.0:
+                out.append(ToolTarget(self.pose_in_world, None))
+            else:
+                turn = Pose(orientation=quaternion_from_axis_angle((1.0, 0.0, 0.0), roll))
+                out.append(ToolTarget(self.pose_in_world @ turn, None))
+        return out
 
     @property
     def point_in_world(self) -> tuple[float, float, float]:
@@ -77,10 +92,12 @@ class ArmSolution:
 
     Attributes:
         base: The base pose ``(x, y, yaw)``, m, m, rad.
-        arm: ``"left"`` or ``"right"``.
+        arm: The arm's name (the PR2: ``"left"`` or ``"right"``).
         joint_positions: The arm's 7 joint angles, shoulder outwards, rad.
         torso_height_m: The torso height it was solved at, m.
-        target: The tool target it reaches.
+        target: The tool target it reaches (the roll used, for a grasp).
+        joint_names: The arm's 7 URDF joint names.
+        torso_joint: The torso joint's URDF name.
     """
 
     base: BaseXYYaw
@@ -88,6 +105,14 @@ class ArmSolution:
     joint_positions: tuple[float, ...]
     torso_height_m: float
     target: ToolTarget
+    joint_names: tuple[str, ...] = ()
+    torso_joint: str = ""
+
+    def joint_map(self) -> dict[str, float]:
+        """The torso and arm joint values by URDF name, m and rad."""
+        out = {self.torso_joint: self.torso_height_m} if self.torso_joint else {}
+        out.update(zip(self.joint_names, self.joint_positions, strict=True))
+        return out
 
 
 def base_pose(base: BaseXYYaw) -> Pose:
@@ -96,31 +121,38 @@ def base_pose(base: BaseXYYaw) -> Pose:
 
 
 class ReachChecker:
-    """IK and collision checks of the world's PR2 (see the module docstring).
+    """IK and collision checks of the world's robot (see the module docstring).
 
     Args:
         world: The world with the robot (never changed).
-        kinematics: The PR2 model.
+        kinematics: The robot's model (its spec gives arms, park postures, torso heights).
         ik: Its IK solver.
         options: IK options of every query (e.g. fewer restarts than the default).
-        park: Park joint angles per arm (rad); None: the arms keep their current angles.
+        park: Park joint angles per arm (rad); ``"spec"`` (default): the spec's park
+            postures; None: the arms keep their current angles.
     """
 
     def __init__(
         self,
         world: World,
-        kinematics: PR2Kinematics,
-        ik: PR2IK,
+        kinematics: RobotKinematics,
+        ik: ArmIK,
         options: IKOptions | None = None,
-        park: Mapping[str, Sequence[float]] | None = PR2_PARK,
+        park: Mapping[str, Sequence[float]] | Literal["spec"] | None = "spec",
     ) -> None:
         self.world = world
         self.kinematics = kinematics
         self.ik = ik
         self.options = options
+        spec = kinematics.spec
+        self.torso_joint = spec.torso_joint
+        self._torso_heights = tuple(float(t) for t in spec.torso_heights_m)
+        self._ignored = frozenset(spec.ignored_links)
+        if park == "spec":
+            park = {a.name: a.park for a in spec.arms}
         self._park: dict[str, float] = {}
         for arm, values in (park or {}).items():
-            names = kinematics.arm_joint_names(arm)  # type: ignore[arg-type]
+            names = kinematics.arm_joint_names(arm)
             self._park.update(zip(names, (float(v) for v in values), strict=True))
 
     @property
@@ -128,13 +160,21 @@ class ReachChecker:
         """The joint positions (rad) the base check uses, by joint name."""
         return dict(self._park)
 
+    def torso_height_m(self) -> float:
+        """The world robot's current torso height, m."""
+        return self.world.joint_positions()[self.torso_joint]
+
+    def torso_heights_m(self) -> tuple[float, ...]:
+        """The torso heights a reach check tries, m: the spec's, else the current one."""
+        return self._torso_heights or (self.torso_height_m(),)
+
     # --- geometry ----------------------------------------------------------------------------
 
     def shoulder_xy_in_world(
         self, arm: str, base_in_world: Pose, torso_height_m: float
     ) -> tuple[float, float]:
         """The (x, y) of ``arm``'s shoulder-pan joint for a base pose and torso height, m."""
-        s = self.kinematics.reach(arm).shoulder_position(torso_height_m)  # type: ignore[arg-type]
+        s = self.kinematics.reach(arm).shoulder_position(torso_height_m)
         p = base_in_world.transform_point(s)
         return (float(p[0]), float(p[1]))
 
@@ -157,7 +197,7 @@ class ReachChecker:
         self, arm: str, target: ToolTarget, base_in_world: Pose, torso_height_m: float
     ) -> bool:
         """Whether the reach bound admits ``target`` (microseconds; necessary, not sufficient)."""
-        reach = self.kinematics.reach(arm)  # type: ignore[arg-type]
+        reach = self.kinematics.reach(arm)
         inverse = base_in_world.inverse()
         if target.pose_in_world is not None:
             tool_in_base = inverse @ target.pose_in_world
@@ -179,7 +219,11 @@ class ReachChecker:
         """
         report = self.world.robot_collisions(base=base, joint_positions=self._park or None)
         held = set(self.world.attachments)
-        return not any(c.part not in held for c in report.penetrating("environment", "object"))
+        ignored = self._ignored
+        return not any(
+            c.part not in held and c.part not in ignored
+            for c in report.penetrating("environment", "object")
+        )
 
     def arm_is_free(
         self,
@@ -187,18 +231,23 @@ class ReachChecker:
         arm: str,
         joint_positions: Sequence[float],
         allowed_objects: Iterable[str] = (),
+        torso_height_m: float | None = None,
     ) -> bool:
         """Whether the robot at ``base`` with ``arm`` so (other arm parked) penetrates nothing.
 
         Penetrations of the objects in ``allowed_objects`` (the one being grasped) are allowed.
+        ``torso_height_m`` (m) replaces the world's torso height for the check.
         """
-        names = self.kinematics.arm_joint_names(arm)  # type: ignore[arg-type]
+        names = self.kinematics.arm_joint_names(arm)
         joints = dict(self._park)
+        if torso_height_m is not None:
+            joints[self.torso_joint] = torso_height_m
         joints.update(zip(names, (float(v) for v in joint_positions), strict=True))
         report = self.world.robot_collisions(base=base, joint_positions=joints)
         allowed = set(allowed_objects)
+        ignored = self._ignored
         return not any(
-            c.category == "environment" or c.body not in allowed
+            (c.category == "environment" or c.body not in allowed) and c.part not in ignored
             for c in report.penetrating("environment", "object")
         )
 
@@ -214,17 +263,38 @@ class ReachChecker:
     ) -> ArmSolution | None:
         """IK for ``arm`` from ``base`` and the arm collision check; None when either fails.
 
-        A configuration that collides is retried once from a random start (``ARM_ATTEMPTS``):
-        IK may find the other elbow posture, which often clears the support's edge.
+        Torso heights (:meth:`torso_heights_m`) whose reach bound admits the target are tried
+        in order, and each roll of the target. A configuration that collides is retried once
+        from a random start (``ARM_ATTEMPTS``): IK may find the other elbow posture, which
+        often clears the support's edge.
         """
-        torso = self.world.torso_height_m
         pose = base_pose(base)
-        arm_name: Arm = arm  # type: ignore[assignment]
+        heights = self.torso_heights_m()
+        for torso in heights:
+            if len(heights) > 1 and not self.within_bound(arm, target, pose, torso):
+                continue
+            for rolled in target.rolled():
+                solution = self._solve_at(base, pose, arm, rolled, torso, rng, allowed_objects)
+                if solution is not None:
+                    return solution
+        return None
+
+    def _solve_at(
+        self,
+        base: BaseXYYaw,
+        pose: Pose,
+        arm: str,
+        target: ToolTarget,
+        torso: float,
+        rng: np.random.Generator,
+        allowed_objects: Iterable[str],
+    ) -> ArmSolution | None:
         initial = None
+        torso_override = torso if self._torso_heights else None
         for _ in range(ARM_ATTEMPTS):
             if target.pose_in_world is not None:
                 result = self.ik.solve(
-                    arm_name,
+                    arm,
                     target.pose_in_world,
                     torso,
                     initial=initial,
@@ -234,7 +304,7 @@ class ReachChecker:
                 )
             else:
                 result = self.ik.solve_position(
-                    arm_name,
+                    arm,
                     target.point_in_world,
                     torso,
                     initial=initial,
@@ -245,21 +315,33 @@ class ReachChecker:
             if not result.success or result.joint_positions is None:
                 return None
             joints = tuple(float(v) for v in result.joint_positions)
-            if self.arm_is_free(base, arm, joints, allowed_objects):
-                return ArmSolution(base, arm, joints, torso, target)
-            initial = self.kinematics.random_arm_configuration(arm_name, rng)
+            if self.arm_is_free(base, arm, joints, allowed_objects, torso_override):
+                return ArmSolution(
+                    base,
+                    arm,
+                    joints,
+                    torso,
+                    target,
+                    self.kinematics.arm_joint_names(arm),
+                    self.torso_joint,
+                )
+            initial = self.kinematics.random_arm_configuration(arm, rng)
         return None
 
     def candidates(
         self, base: BaseXYYaw, target_fn: TargetFunction, arms: Iterable[str]
     ) -> list[tuple[str, ToolTarget]]:
-        """The arms whose target passes the reach bound from ``base``, nearest shoulder first."""
-        torso = self.world.torso_height_m
+        """The arms whose target passes the reach bound from ``base``, nearest shoulder first.
+
+        The bound is checked at every torso height tried (:meth:`torso_heights_m`).
+        """
+        heights = self.torso_heights_m()
+        torso = heights[0]
         pose = base_pose(base)
         found: list[tuple[str, ToolTarget]] = []
         for arm in arms:
             target = target_fn(arm, pose)
-            if target is not None and self.within_bound(arm, target, pose, torso):
+            if target is not None and any(self.within_bound(arm, target, pose, t) for t in heights):
                 found.append((arm, target))
         if len(found) > 1:
             order = self.arms_by_distance(
@@ -291,40 +373,8 @@ class ReachChecker:
         return None
 
 
-def search_base(
-    checker: ReachChecker,
-    costmap: LocationCostmap,
-    target_fn: TargetFunction,
-    arms: Iterable[str],
-    rng: np.random.Generator,
-    allowed_objects: Iterable[str] = (),
-    *,
-    max_candidates: int = 20,
-    max_samples: int = 200,
-) -> ArmSolution | None:
-    """Sample base poses from ``costmap`` until one reaches the target; None if none does.
+def search_base(*args: Any, **kwargs: Any) -> ArmSolution | None:
+    """:func:`.put_down.search_base` (kept here for old imports)."""
+    from .put_down import search_base as search
 
-    Poses are drawn at random (weighted by the costmap, from ``rng``). A pose whose targets all
-    fail the reach bound costs microseconds and only counts towards ``max_samples``; the others
-    (base collision check, IK, arm collision check) count towards ``max_candidates``.
-    """
-    arms = tuple(arms)
-    allowed = tuple(allowed_objects)
-    try:
-        poses = costmap.poses(RandomSampler(), rng)
-        costmap.window_matrix  # noqa: B018 - a vanished product means no base pose at all
-    except InvalidDistributionError:
-        return None
-    checked = 0
-    for drawn, pose in enumerate(poses):
-        if drawn >= max_samples or checked >= max_candidates:
-            return None
-        base = (pose.x, pose.y, pose.yaw)
-        candidates = checker.candidates(base, target_fn, arms)
-        if not candidates:
-            continue
-        checked += 1
-        solution = checker.solve(base, candidates, rng, allowed)
-        if solution is not None:
-            return solution
-    return None
+    return search(*args, **kwargs)

@@ -31,6 +31,7 @@ if TYPE_CHECKING:
     from .reachability import ReachChecker, TargetFunction
 
 ARMS = ("left", "right")
+"""The PR2's arms (other robots: their spec's arm names)."""
 NO_ROBOT = "none"
 """``(reachable-by none)``: no reachability check, even in a table-setting context."""
 
@@ -70,13 +71,13 @@ class RobotTarget:
     tool_pose_in_world: Pose | None = None
 
 
-def designator_arms(designator: Designator) -> tuple[str, ...]:
-    """The arms a designator allows: ``(arm left|right)``, else both."""
+def designator_arms(designator: Designator, arms: tuple[str, ...] = ARMS) -> tuple[str, ...]:
+    """The arms a designator allows: ``(arm NAME)`` (one of ``arms``), else all of ``arms``."""
     arm = single(designator, "arm")
     if arm is None:
-        return ARMS
-    if arm not in ARMS:
-        raise UnknownNameError("arm", arm, ARMS)
+        return arms
+    if arm not in arms:
+        raise UnknownNameError("arm", arm, arms)
     return (str(arm),)
 
 
@@ -93,7 +94,7 @@ def designator_goals(designator: Designator) -> tuple[Goal, ...]:
     return goals
 
 
-def parse_target(world: World, designator: Designator) -> RobotTarget:
+def parse_target(world: World, designator: Designator, arms: tuple[str, ...] = ARMS) -> RobotTarget:
     """The validated target of a robot designator.
 
     Raises:
@@ -107,7 +108,7 @@ def parse_target(world: World, designator: Designator) -> RobotTarget:
     goals = designator_goals(designator)
     if world.robot is None:
         raise NoRobotError(designator.description_text())
-    designator_arms(designator)
+    designator_arms(designator, arms)
     single(designator, "reachable-by")
     name, pose = single(designator, "obj"), single(designator, "pose")
     if name is not None and pose is not None:
@@ -136,11 +137,13 @@ def parse_target(world: World, designator: Designator) -> RobotTarget:
 
 
 def _grasp_function(checker: ReachChecker, box: OrientedBox) -> TargetFunction:
-    world = checker.world
+    hand = checker.kinematics.spec.grasp
 
     def grasp(arm: str, base_in_world: Pose) -> ToolTarget:
-        shoulder = checker.shoulder_xy_in_world(arm, base_in_world, world.torso_height_m)
-        return ToolTarget(pose_in_world=grasp_pose(box, shoulder).tool_pose_in_world)
+        torso = checker.torso_heights_m()[0]
+        shoulder = checker.shoulder_xy_in_world(arm, base_in_world, torso)
+        pose = grasp_pose(box, shoulder, hand).tool_pose_in_world
+        return ToolTarget(pose_in_world=pose, rolls_rad=hand.rolls_rad)
 
     return grasp
 
@@ -165,9 +168,9 @@ def put_down_target_function(
 ) -> tuple[TargetFunction, tuple[str, ...], tuple[str, ...]]:
     """Tool targets for putting ``placed`` at ``pose_in_world``.
 
-    * held by a gripper link (``l_...`` / ``r_...``): that arm only, the tool frame where the
-      object's current offset to it puts the object at the pose (a rotationally symmetric
-      object, plate or cup, may be turned about its vertical axis to face the arm: the
+    * held by a link an arm moves (the PR2: ``l_...`` / ``r_...``): that arm only, the tool
+      frame where the object's current offset to it puts the object at the pose (a symmetric
+      one, plate or cup, may be turned about its vertical axis to face the arm: the
       reached pose then differs from the solution's in yaw only);
     * a type with geometry: its grasp (:mod:`.grasps`) with the box at the pose;
     * otherwise (no ``for``, no geometry): the tool frame origin at the pose's position.
@@ -179,9 +182,10 @@ def put_down_target_function(
     name = placed.name
     allowed = () if name is None else (name,)
     holder = world.attachments.get(name) if name is not None else None
-    if name is not None and holder is not None and holder[:2] in ("l_", "r_"):
-        arm = "left" if holder.startswith("l_") else "right"
-        tool = world.robot_link_pose(checker.kinematics.tool_frame_name(arm))  # type: ignore[arg-type]
+    holding_arm = None if holder is None else checker.kinematics.arm_of_link(holder)
+    if name is not None and holding_arm is not None:
+        arm = holding_arm
+        tool = world.robot_link_pose(checker.kinematics.tool_frame_name(arm))
         object_in_tool = tool.inverse() @ world.object_pose(name)
         symmetric = placed.rotationally_symmetric
 
@@ -189,7 +193,7 @@ def put_down_target_function(
             if a != arm:
                 return None
             shoulder = (
-                checker.shoulder_xy_in_world(arm, base_in_world, world.torso_height_m)
+                checker.shoulder_xy_in_world(arm, base_in_world, checker.torso_height_m())
                 if symmetric
                 else None
             )

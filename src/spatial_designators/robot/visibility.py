@@ -1,9 +1,10 @@
-"""Can the PR2's head camera see a target from a base pose? Rays in the pybullet world.
+"""Can a robot's head camera see a target from a base pose? Rays in the pybullet world.
 
-The head is pointed at the target: pan from the pan joint's axis, tilt from the tilt joint's
-origin (positive tilt looks down), both within the URDF limits or the target is not visible.
-The eye is then the camera frame (``CAMERA_FRAME``) by Pinocchio forward kinematics at the
-robot's torso height. Rays go from the eye to sample points of the target: the centre of its
+The head is pointed at the target: pan from the pan link's origin, tilt from the tilt link's
+origin (the spec's ``tilt_down_sign`` says whether a positive tilt looks down, as on the PR2, or
+up, as on TIAGo), both within the URDF limits or the target is not visible. The eye is then the
+spec's camera frame (the PR2: ``wide_stereo_optical_frame``) by Pinocchio forward kinematics at
+the robot's torso height. Rays go from the eye to sample points of the target: the centre of its
 bounding box and its 8 corners pulled ``SAMPLE_SHRINK`` of the way back towards the centre (so
 that no ray merely grazes the support), or the point itself for a pose target. A ray is
 unoccluded when its first hit lies in the target's box (grown by ``HIT_TOLERANCE_M``), or no
@@ -32,10 +33,10 @@ from ..pose import Pose
 
 if TYPE_CHECKING:
     from ..world import OrientedBox, World
-    from .kinematics import PR2Kinematics
+    from .kinematics import RobotKinematics
 
 CAMERA_FRAME = "wide_stereo_optical_frame"
-"""The PR2 camera the rays start from."""
+"""The PR2 camera the rays start from (other robots: their spec's ``head.camera_frame``)."""
 VISIBLE_FRACTION_THRESHOLD = 0.5
 """Least fraction of unoccluded rays for a target to count as visible."""
 SAMPLE_SHRINK = 0.6
@@ -76,8 +77,8 @@ class View:
     Attributes:
         visible_fraction: Unoccluded rays / rays, in [0, 1] (0 when the head cannot aim).
         eye_in_world: The ray origin (camera frame position), m, or None.
-        pan_rad: The head pan used, rad.
-        tilt_rad: The head tilt used, rad.
+        pan_rad: The head pan joint value used, rad.
+        tilt_rad: The head tilt joint value used, rad (the joint's own sign).
         reason: Why nothing could be seen, or "" .
     """
 
@@ -93,12 +94,22 @@ class View:
 
 
 class HeadCamera:
-    """The PR2 head: aiming and the eye position from Pinocchio (no pybullet state)."""
+    """A robot's head: aiming and the eye position from Pinocchio (no pybullet state).
 
-    def __init__(self, kinematics: PR2Kinematics, camera_frame: str = CAMERA_FRAME) -> None:
+    Args:
+        kinematics: The robot's kinematics; its spec names the head links and camera.
+        camera_frame: Overrides the spec's camera frame.
+    """
+
+    def __init__(self, kinematics: RobotKinematics, camera_frame: str | None = None) -> None:
         self.kinematics = kinematics
-        self.camera_frame = camera_frame
-        kinematics.frame_pose(camera_frame, kinematics.neutral_configuration())  # check name
+        head = kinematics.spec.head
+        self.camera_frame = head.camera_frame if camera_frame is None else camera_frame
+        self._pan_link, self._tilt_link = head.pan_link, head.tilt_link
+        self._tilt_sign = head.tilt_down_sign
+        q0 = kinematics.neutral_configuration()
+        for frame in (self.camera_frame, self._pan_link, self._tilt_link):
+            kinematics.frame_pose(frame, q0)  # check the names
 
     def aim(
         self, base_in_world: Pose, point_in_world: Sequence[float], torso_height_m: float
@@ -112,15 +123,15 @@ class HeadCamera:
         kin = self.kinematics
         point = base_in_world.inverse().transform_point(point_in_world)
         q = kin.full_configuration(None, torso_height_m, (0.0, 0.0))
-        pan_axis = kin.frame_pose("head_pan_link", q).position
+        pan_axis = kin.frame_pose(self._pan_link, q).position
         pan = math.atan2(point[1] - pan_axis[1], point[0] - pan_axis[0])
         (pan_lo, pan_hi), (tilt_lo, tilt_hi) = kin.head_limits_rad
         if not pan_lo <= pan <= pan_hi:
             return pan, 0.0, None
         q = kin.full_configuration(None, torso_height_m, (pan, 0.0))
-        tilt_origin = kin.frame_pose("head_tilt_link", q).position
+        tilt_origin = kin.frame_pose(self._tilt_link, q).position
         horizontal = math.hypot(point[0] - tilt_origin[0], point[1] - tilt_origin[1])
-        tilt = math.atan2(tilt_origin[2] - point[2], horizontal)
+        tilt = self._tilt_sign * math.atan2(tilt_origin[2] - point[2], horizontal)
         if not tilt_lo <= tilt <= tilt_hi:
             return pan, tilt, None
         q = kin.full_configuration(None, torso_height_m, (pan, tilt))

@@ -11,8 +11,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from ..errors import InvalidInputError
-
-SamplerChoice = Literal["auto", "random", "priority"]
+from ..typing import SamplerPolicy as SamplerChoice
 
 TABLE = "kitchen_island_surface"
 COUNTER = "sink_area_surface"

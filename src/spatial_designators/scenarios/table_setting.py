@@ -1,11 +1,12 @@
 """Setting a table for N in projection: the thesis's evaluation scenario (sections 10.3, 11).
 
 Start: tableware for N sets (plates, cups or mugs, forks, knives) on a counter
-(``sink_area_surface``), the PR2 in the kitchen. For each object, in projection (teleported
-motions, no dynamics): find it with an object designator, resolve a base pose to reach it, pick
-it (IK, attach to the gripper), resolve the put-down location with the thesis's designator
-(``(reachable-by pr2)`` added when there is a robot), resolve the base pose from which it can be
-put there (the ``reachable-by`` check does both at once and reports base and arm), place it
+(``sink_area_surface``, laid out by :mod:`.layout`), the robot (the PR2, or TIAGo) in the
+kitchen. For each object, in projection (teleported motions, no dynamics): find it with an
+object designator, resolve a base pose to reach it, pick it (IK, attach to the gripper),
+resolve the put-down location with the thesis's designator (``(reachable-by TYPE)``, the world
+robot's type, added when there is a robot), resolve the base pose from which it can be put
+there (the ``reachable-by`` check does both at once and reports base, arm and joints), place it
 (detach), and check that it is stable: a short physics simulation in a robot-free mirror must
 move it less than 1 cm. Without a robot in the scene the objects are moved directly.
 
@@ -15,15 +16,13 @@ A failure of one placement is recorded with the designator's diagnostics; the sc
 
 from __future__ import annotations
 
-import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..designators import LocationDesignator
 from ..errors import DesignatorResolutionError, SpatialDesignatorError
-from ..pose import Pose
 from ..reasoner import Placement, SpatialReasoner
 from ..world.stability import STABLE_DISPLACEMENT_M, StabilityChecker
 from .items import COUNTER as COUNTER
@@ -34,6 +33,7 @@ from .items import TableSettingConfig as TableSettingConfig
 from .items import cutlery_items as cutlery_items
 from .items import put_down_designator as put_down_designator
 from .items import set_items as set_items
+from .layout import Layout, robot_type
 from .report import Failure, PlacementRecord, TableSettingReport
 from .run_outputs import output_folder, picture_name, write_interrupted
 from .run_outputs import write_outputs as write_outputs
@@ -46,9 +46,12 @@ Progress = Callable[[str], None]
 
 #: Where the PR2 starts in the built-in kitchen: between the island and the sink, facing it.
 DEFAULT_ROBOT_BASE = (0.45, 0.6, 0.0)
+#: Where each robot type starts in the built-in kitchen (x, y, yaw), m, m, rad.
+ROBOT_START_BASES: dict[str, tuple[float, float, float]] = {
+    "pr2": DEFAULT_ROBOT_BASE,
+    "tiago": DEFAULT_ROBOT_BASE,
+}
 CLUTTER_TYPES = ("cereal", "bottle")
-LAY_OUT_TRIES = 10
-"""Spots tried per object at setup before it counts as blocking every waiting plate."""
 
 
 class TableSetting:
@@ -91,148 +94,12 @@ class TableSetting:
         self.report: TableSettingReport | None = None
         self.world = world
         self.config = config or TableSettingConfig()
-        self.reasoner = SpatialReasoner(world, seed=self.config.seed)
-        if self.config.sampler != "auto":
-            choice = self.config.sampler
-            self.reasoner.resolver.costmaps.choose_sampler = lambda d: choice
+        self.reasoner = SpatialReasoner(world, seed=self.config.seed, sampler=self.config.sampler)
         self._progress = progress or (lambda line: None)
         self.stages: list[tuple[str, str]] = []  # (object, designator) of each resolved stage
         self._tucked: dict[str, float] | None = None
 
     # --- setup -------------------------------------------------------------------------------
-
-    def _lay_out(self, names_types: list[tuple[str, str]], surface: str) -> list[Failure]:
-        """Put objects on a surface at random collision-free spots (setup, not the scenario).
-
-        Plates go side by side first; then the biggest footprints first, so the small ones
-        fill the gaps (with a robot: the reverse order of picking, each spot checked
-        reachable).
-        """
-        failures = []
-
-        def area(item: tuple[str, str]) -> float:
-            sx, sy, _ = self.world.object_types.size_m(item[1])
-            return -sx * sy
-
-        plates = [n for n, t in names_types if t == "plate" and n not in self.world.object_names]
-        self._row_of_plates(plates, surface)
-        robot_picks = self.world.robot is not None and surface == self.config.counter
-        # With a robot, lay in the reverse order of picking: when an object is checked for
-        # reachability here, the objects around it are exactly those still there at its pick.
-        order = names_types[::-1] if robot_picks else sorted(names_types, key=area)
-        for name, item_type in order:
-            if name in self.world.object_names:
-                continue
-            d = f"((on {surface}) (for {name}) (sampler random))"
-            tries = [d]
-            if robot_picks:
-                # the robot must be able to pick it up: plates (grasped at the near rim) on the
-                # far half of the counter, the small things on the half facing the robot; when
-                # that half is full, anywhere on the counter the robot reaches
-                near, far = self._sides_facing_robot(surface)
-                half = far if item_type == "plate" else near
-                tries = [d[:-1] + f" (side {half}) (reachable-by pr2))"]
-                tries.append(d[:-1] + " (reachable-by pr2))")
-            for k, description in enumerate(tries):
-                try:
-                    self._lay_one(name, item_type, description, check_plates=robot_picks)
-                    break
-                except DesignatorResolutionError as e:
-                    if k == len(tries) - 1:
-                        failures.append(Failure(name, item_type, tries[0], "setup", str(e)))
-        return failures
-
-    def _lay_one(self, name: str, item_type: str, d: str, *, check_plates: bool) -> None:
-        """Add ``name`` at the first solution of ``d`` that blocks no waiting plate's grasp.
-
-        With ``check_plates`` a spot is taken only if every plate already laid stays reachable
-        (a cup dropped just in front of a plate's rim would make that plate unpickable);
-        at most :data:`LAY_OUT_TRIES` solutions of the chain are tried.
-
-        Raises:
-            DesignatorResolutionError: no spot, or every spot tried blocks a plate.
-        """
-        current = self.reasoner.location(d)
-        for _ in range(LAY_OUT_TRIES):
-            pose = self.reasoner.resolve(current).solutions[0].pose_in_world
-            self.world.add_object(name, item_type, pose)
-            if not check_plates or item_type == "plate":
-                return
-            plates = [
-                n
-                for n in self.world.object_names
-                if n != name and self.world.object_type(n) == "plate"
-            ]
-            if all(self._reachable(p, self.world.object_pose(p)) for p in plates):
-                return
-            self.world.remove_object(name)  # it would block a plate's grasp
-            nxt = current.next_solution()
-            if nxt is None:
-                break
-            current = nxt
-        raise DesignatorResolutionError(d, LAY_OUT_TRIES, {}, "every spot tried blocks a plate")
-
-    def _row_of_plates(self, names: list[str], surface_name: str) -> None:
-        """Plates side by side in rows along the long axis of the counter.
-
-        Candidate spots are 2 cm apart along two rows (with a robot, the row on the far half
-        first: plates are grasped at the near rim); each plate takes the first spot that
-        collides with nothing (a sink basin, another object) and that the robot can reach.
-        Plates without a spot are left to random placement.
-        """
-        if not names:
-            return
-        surface = self.world.surface(surface_name)
-        sx, sy = surface.size_xy_m
-        long_is_x = sx >= sy
-        length, depth = (sx, sy) if long_is_x else (sy, sx)
-        diameter = max(self.world.object_types.size_m("plate")[:2])
-        if length < diameter or depth < diameter:
-            return
-        rows = [0.0]
-        if depth >= 2 * diameter:
-            rows = [0.25 * depth, -0.25 * depth]
-            if self.world.robot is not None:
-                _, far = self._sides_facing_robot(surface_name)
-                if far in ("front", "right"):
-                    rows.reverse()
-        step = diameter + 0.02
-        count = int((length - diameter) // step) + 1
-        c, s = math.cos(surface.yaw_rad), math.sin(surface.yaw_rad)
-        cx, cy = surface.center_xy_in_world
-        spots = []
-        for offset in rows:
-            for k in range(count):
-                along = -0.5 * (count - 1) * step + k * step
-                lx, ly = (along, offset) if long_is_x else (offset, along)
-                spots.append((cx + c * lx - s * ly, cy + s * lx + c * ly))
-        for name in names:
-            while spots:
-                x, y = spots.pop(0)
-                pose = self.world.resting_pose("plate", x, y, 0.0, surface)
-                report = self.world.probe_contacts("plate", pose)
-                # real semantic maps have hulls a few mm above their surface boxes: only a
-                # deep overlap with the environment (a sink basin) rules a spot out
-                deep = any(c.distance_m < -0.01 for c in report.environment)
-                if not report.collides("object") and not deep and self._reachable(name, pose):
-                    self.world.add_object(name, "plate", pose)
-                    break
-
-    def _reachable(self, name: str, pose: Pose) -> bool:
-        """Whether the robot (if any) could put object ``name`` at ``pose`` (so pick it)."""
-        if self.world.robot is None:
-            return True
-        designator = LocationDesignator([("for", name)], resolver=self.reasoner.resolver)
-        return self.reasoner.robot.put_down_solution(designator, pose) is not None
-
-    def _sides_facing_robot(self, surface_name: str) -> tuple[str, str]:
-        """The halves of a surface, across its short axis, near and far from the robot."""
-        surface = self.world.surface(surface_name)
-        x, y, _ = self.world.robot_base
-        local = surface.to_surface_xy(x, y)
-        if surface.size_xy_m[0] <= surface.size_xy_m[1]:
-            return ("back", "front") if local[0] > 0 else ("front", "back")
-        return ("left", "right") if local[1] > 0 else ("right", "left")
 
     def prepare(self) -> list[Failure]:
         """Put the clutter on the table and the tableware on the counter (when missing)."""
@@ -241,24 +108,27 @@ class TableSetting:
             (f"{CLUTTER_TYPES[i % 2]}-{i + 1}", CLUTTER_TYPES[i % 2])
             for i in range(self.config.clutter)
         ]
-        failures = self._lay_out(clutter, self.config.table)
+        layout = Layout(self.world, self.reasoner)
+        failures = layout.lay_out(clutter, self.config.table, self.config.counter)
         missing = [(i.name, i.type) for i in self.items if i.name not in self.world.object_names]
         if missing:
             self.world.surface(self.config.counter)
-            failures += self._lay_out(missing, self.config.counter)
+            failures += layout.lay_out(missing, self.config.counter, self.config.counter)
         if self.world.robot is not None:
             self._tucked = self.world.joint_positions()
         return failures
 
     # --- one placement -----------------------------------------------------------------------
 
-    def _resolve(self, description: str) -> tuple[Placement, int, dict[str, int]]:
+    def _resolve(
+        self, description: str | LocationDesignator
+    ) -> tuple[Placement, int, dict[str, int]]:
         result = self.reasoner.resolve(description)
         return result.solutions[0], result.candidates, dict(result.rejections)
 
-    def _set_arm(self, arm: str, joints: tuple[float, ...]) -> None:
-        names = self.reasoner.robot.kinematics.arm_joint_names(arm)
-        self.world.set_joint_positions(dict(zip(names, joints, strict=True)))
+    def _set_joints(self, joints: Mapping[str, float]) -> None:
+        """Set the solution's torso and arm joints (by URDF name)."""
+        self.world.set_joint_positions(joints)
 
     def _tuck(self) -> None:
         if self._tucked is not None:
@@ -284,7 +154,7 @@ class TableSetting:
                 f"((to reach) (obj {found}))", candidates, rejections, "no arm solution reported"
             )
         self.world.set_robot_base(reach.base)
-        self._set_arm(reach.arm, reach.joint_positions)
+        self._set_joints(reach.joint_positions)
         self.world.attach(found, self.reasoner.robot.kinematics.tool_frame_name(reach.arm))
         return candidates, rejections, seconds
 
@@ -293,15 +163,16 @@ class TableSetting:
         start = time.perf_counter()
         robot = self.world.robot is not None
         resolution_s = 0.0
-        pick_candidates, pick_rejections = 0, {}
+        pick_candidates, pick_rejections = 0, dict[str, int]()
         if robot:
             pick_candidates, pick_rejections, resolution_s = self._pick(item)
-        description = item.designator
+        designator = self.reasoner.location(item.designator)
         if robot and item.type != "plate":
-            description = description[:-1] + " (reachable-by pr2))"
+            designator = designator.with_properties(("reachable-by", robot_type(self.world)))
+        description = designator.description_text()
         try:
             t = time.perf_counter()
-            placement, candidates, rejections = self._resolve(description)
+            placement, candidates, rejections = self._resolve(designator)
             resolution_s += time.perf_counter() - t
         except SpatialDesignatorError:
             if robot:  # put it back where it was picked from
@@ -313,9 +184,9 @@ class TableSetting:
         self.stages.append((item.name, description))
         picture_s = self._draw_stage(item.name, description)
         if robot:
-            if placement.base is not None and placement.arm is not None:
+            if placement.base is not None and placement.joint_positions is not None:
                 self.world.set_robot_base(placement.base)
-                self._set_arm(placement.arm, placement.joint_positions or ())
+                self._set_joints(placement.joint_positions)
             self.world.detach(item.name)
         self.world.move_object(item.name, placement.pose_in_world)
         self._tuck()
@@ -410,9 +281,16 @@ def run_table_setting(
 
 def kitchen_scene(
     robot_base: tuple[float, float, float] | None = DEFAULT_ROBOT_BASE,
+    robot_type: str = "pr2",
 ) -> dict[str, Any]:
-    """The built-in kitchen scene with the PR2 at ``robot_base`` (None: no robot)."""
+    """The built-in kitchen scene with a robot at ``robot_base`` (None: no robot).
+
+    ``robot_type`` is a robot spec's type (``"pr2"``, ``"tiago"``); the default base is that
+    type's start in :data:`ROBOT_START_BASES` when ``robot_base`` is the PR2's default.
+    """
     scene: dict[str, Any] = {"environment": "kitchen"}
     if robot_base is not None:
-        scene["robot"] = {"type": "pr2", "base": list(robot_base)}
+        if robot_base == DEFAULT_ROBOT_BASE:
+            robot_base = ROBOT_START_BASES.get(robot_type, DEFAULT_ROBOT_BASE)
+        scene["robot"] = {"type": robot_type, "base": list(robot_base)}
     return scene
