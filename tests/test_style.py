@@ -1,7 +1,8 @@
-"""The code base is ruff clean (format and lint): the same check locally and in CI."""
+"""The code base is ruff clean (format and lint) and mypy clean, locally and in CI alike."""
 
 from __future__ import annotations
 
+import importlib.util
 import shutil
 import subprocess
 import sys
@@ -23,5 +24,16 @@ def _ruff() -> list[str]:
 def test_ruff(args):
     result = subprocess.run(
         [*_ruff(), *args], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_mypy():
+    """``python -m mypy`` from the repository root (the pyproject ``[tool.mypy]`` flags and
+    files: the whole package) reports no error."""
+    if importlib.util.find_spec("mypy") is None:
+        pytest.skip("mypy is not installed; pip install -e '.[test]'")
+    result = subprocess.run(
+        [sys.executable, "-m", "mypy"], cwd=ROOT, capture_output=True, text=True, timeout=900
     )
     assert result.returncode == 0, result.stdout + result.stderr

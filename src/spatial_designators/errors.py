@@ -104,7 +104,19 @@ class UnknownPredicateError(LogicError, UnknownNameError):
 
 
 class HostCallError(LogicError):
-    """A Python callable registered on a rule base raised while the engine called it."""
+    """A Python callable registered on a rule base raised while the engine called it.
+
+    Attributes:
+        function: The name of the callable or host predicate, or None.
+        arguments: The arguments it was called with.
+    """
+
+    def __init__(
+        self, message: str, *, function: str | None = None, arguments: tuple[object, ...] = ()
+    ) -> None:
+        super().__init__(message)
+        self.function = function
+        self.arguments = arguments
 
 
 # --- designators and resolution --------------------------------------------------------------

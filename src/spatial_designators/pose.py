@@ -21,9 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInputError
-
-Quaternion = tuple[float, float, float, float]
-Vector3 = tuple[float, float, float]
+from .typing import Quaternion as Quaternion
+from .typing import Vector3 as Vector3
 
 IDENTITY_QUATERNION: Quaternion = (0.0, 0.0, 0.0, 1.0)
 
@@ -39,7 +38,7 @@ def _shown(value: object, limit: int = 80) -> str:
     return text if len(text) <= limit else f"{text[: limit - 20]}...{text[-12:]}"
 
 
-def _finite_tuple(values: Sequence[float], n: int, what: str) -> tuple[float, ...]:
+def _finite_tuple(values: Sequence[float] | np.ndarray, n: int, what: str) -> tuple[float, ...]:
     try:
         out = tuple(float(v) for v in values)
     except (TypeError, ValueError, OverflowError) as e:
@@ -258,8 +257,12 @@ class Pose:
         p = rotation_matrix(self.orientation) @ np.asarray(other.position) + self.position
         return Pose(tuple(p), quaternion_multiply(self.orientation, other.orientation))
 
-    def transform_point(self, point: Sequence[float]) -> np.ndarray:
-        """Map a point (m) given in this pose's frame to the parent frame."""
+    def transform_point(self, point: Sequence[float] | np.ndarray) -> np.ndarray:
+        """Map a point ``(x, y, z)`` (m) given in this pose's frame to the parent frame.
+
+        Returns:
+            The point in the parent frame, shape ``(3,)``, m.
+        """
         p = np.asarray(_finite_tuple(point, 3, "point"))
         return rotation_matrix(self.orientation) @ p + np.asarray(self.position)
 

@@ -83,6 +83,48 @@ def test_unknown_sampler_is_named():
         r.location("((peak-at (0.5 0.5)) (sampler best))").reference()
 
 
+def make_resolver_with(sampler: str, seed: int = 0) -> Resolver:
+    r = Resolver(rng=seed, sampler=sampler)
+    r.rule_base.register("peak", lambda x, y: GaussianCost.isotropic((x, y), 0.2, name="peak"))
+    r.rule_base.add(BOX_RULES, module="test-boxes")
+    r.register_keys("location", ("in-box", "peak-at"))
+    return r
+
+
+def test_the_sampler_policy_is_a_resolver_argument():
+    """ "priority" forces the best cell first; "random" and "auto" (no rule installed) draw."""
+    desc = "((peak-at (0.503 -0.247)))"
+    first = make_resolver_with("priority").location(desc).reference()
+    assert first.x == pytest.approx(0.505) and first.y == pytest.approx(-0.245)
+    for policy in ("random", "auto"):
+        r = make_resolver_with(policy)
+        assert r.costmaps.sampler == policy
+        assert r.costmaps.choose_sampler(r.location(desc)) == "random"
+    assert make_resolver_with("auto").location(desc).reference() != first
+
+
+def test_the_auto_policy_asks_the_installed_choice_and_properties_win():
+    r = make_resolver_with("auto")
+    r.costmaps.set_auto_sampler(lambda d: "priority")
+    d = r.location("((peak-at (0.503 -0.247)))")
+    assert r.costmaps.choose_sampler(d) == "priority"
+    assert d.reference().x == pytest.approx(0.505)
+    forced = make_resolver_with("random")
+    forced.costmaps.set_auto_sampler(lambda d: "priority")
+    assert forced.costmaps.choose_sampler(d) == "random"  # a forced policy ignores the choice
+    own = forced.location("((peak-at (0.503 -0.247)) (sampler priority))")
+    assert own.reference().x == pytest.approx(0.505)  # the designator's property wins
+
+
+def test_an_unknown_sampler_policy_is_named():
+    with pytest.raises(UnknownNameError, match=r"policy .best.; known: auto, priority, random"):
+        Resolver(sampler="best")
+    r = make_resolver_with("auto")
+    r.costmaps.set_auto_sampler(lambda d: "best")
+    with pytest.raises(UnknownNameError, match="sampler"):
+        r.costmaps.choose_sampler(r.location("((peak-at (0.5 0.5)))"))
+
+
 def test_same_seed_same_poses():
     desc = "((in-box (0.0 0.0 1.0 1.0)))"
     a = [p for p, _ in zip(make_resolver(7).location(desc).solutions(), range(10), strict=False)]

@@ -256,6 +256,28 @@ def test_descriptions_from_text_and_pairs():
         LocationDesignator([("pose", (float("nan"), 0, 0))])
 
 
+def test_with_properties_appends_to_a_new_designator(resolver):
+    """The original keeps its properties; the new one has the same kind and resolver."""
+    d = resolver.location("((pose (1 2 3)) (name here))")
+    e = d.with_properties(("reachable-by", "pr2"), ("side", "left"))
+    assert type(e) is LocationDesignator and e.resolver is resolver and e is not d
+    assert d.description_text() == "((pose (1 2 3)) (name here))"
+    assert e.description_text() == "((pose (1 2 3)) (name here) (reachable-by pr2) (side left))"
+    assert e.properties[:2] == d.properties
+    assert not e.is_resolved and not e.equal(d)
+    assert d.with_properties().properties == d.properties
+    o = ObjectDesignator("((type cup))").with_properties(("color", "red"))
+    assert type(o) is ObjectDesignator and o.get("color") == "red"
+
+
+def test_with_properties_checks_the_pairs(resolver):
+    d = resolver.location("((pose (1 2 3)))")
+    with pytest.raises(InvalidInputError):
+        d.with_properties(("reachable-by",))
+    with pytest.raises(InvalidInputError):
+        d.with_properties(("side", float("nan")))
+
+
 def test_unknown_key_suggests(resolver):
     with pytest.raises(UnknownNameError, match="did you mean 'pose'"):
         resolver.location("((poze (1 2 3)))").reference()

@@ -3,17 +3,17 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, TypeVar, cast
 
 import numpy as np
 
 from ..errors import InvalidInputError
 from ..pose import Pose, Quaternion
+from ..typing import HeightGenerator, OrientationGenerator
 from .functions.base import MATRIX_DTYPE, CostFunction
 from .generators import choose_height, fold_orientations, union_heights
 from .grid import Grid
 from .product import compute_product, evaluation_order
-from .typing import HeightGenerator, OrientationGenerator
 from .workspace import Workspace
 
 if TYPE_CHECKING:
@@ -199,7 +199,7 @@ class LocationCostmap:
         if key not in self._derived:
             self._compute()
             self._derived[key] = build(self)
-        return self._derived[key]  # type: ignore[return-value]
+        return cast(T, self._derived[key])  # stored by build under this key
 
     # --- heights, orientations, poses ----------------------------------------------------------
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..pose import IDENTITY_QUATERNION, Quaternion, quaternion_from_yaw
-from .typing import DirectionFunction, HeightGenerator, OrientationGenerator
+from ..typing import DirectionFunction, HeightGenerator, OrientationGenerator
 
 
 def union_heights(generators: Iterable[HeightGenerator], x_m: float, y_m: float) -> list[float]:
@@ -45,6 +45,17 @@ def choose_height(candidates: Sequence[float], rng: np.random.Generator) -> floa
     return float(candidates[int(rng.integers(len(candidates)))])
 
 
+def _quaternion(q: Sequence[float]) -> Quaternion:
+    """An orientation generator's quaternion ``(x, y, z, w)`` as floats."""
+    try:
+        x, y, z, w = (float(v) for v in q)
+    except (TypeError, ValueError) as e:
+        raise InvalidInputError(
+            f"an orientation generator returned {q!r}, not a quaternion (x, y, z, w)"
+        ) from e
+    return (x, y, z, w)
+
+
 def fold_orientations(
     generators_newest_first: Iterable[OrientationGenerator], x_m: float, y_m: float
 ) -> list[Quaternion]:
@@ -55,7 +66,7 @@ def fold_orientations(
     """
     previous: list[Quaternion] = []
     for o in generators_newest_first:
-        previous = [tuple(float(v) for v in q) for q in o(x_m, y_m, previous)]  # type: ignore[misc]
+        previous = [_quaternion(q) for q in o(x_m, y_m, previous)]
     return previous or [IDENTITY_QUATERNION]
 
 

@@ -186,7 +186,8 @@ class Grid:
         with np.errstate(invalid="ignore"):
             fx = (np.asarray(x, dtype=float) - ox) / self.resolution_m
             fy = (np.asarray(y, dtype=float) - oy) / self.resolution_m
-        return np.broadcast_arrays(fx, fy)
+        bx, by = np.broadcast_arrays(fx, fy)
+        return bx, by
 
     # --- windows -------------------------------------------------------------------------------
 

@@ -24,9 +24,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..errors import InvalidDistributionError, NoCostFunctionsError
+from ..typing import Bounds
 from .functions.base import MATRIX_DTYPE, CostFunction, bounds_empty, intersect_bounds
 from .grid import Grid
-from .typing import Bounds
 from .workspace import Workspace
 
 SPARSE_FRACTION = 0.07
@@ -68,9 +68,10 @@ def evaluation_window(grid: Grid, functions: Sequence[CostFunction]) -> Grid:
             continue
         bounded.append(f.name)
         box = intersect_bounds(box, b)
-        if not bounds_empty(box):
-            cells = grid.cell_range(*box)  # type: ignore[misc]
-        if bounds_empty(box) or cells[0] == cells[1] or cells[2] == cells[3]:
+        empty = bounds_empty(box)
+        if box is not None and not empty:
+            cells = grid.cell_range(*box)
+        if empty or cells[0] == cells[1] or cells[2] == cells[3]:
             raise InvalidDistributionError(
                 f"the bounds of cost functions {bounded} do not overlap inside the grid "
                 f"{grid.extent} (m): their product is zero everywhere",

@@ -10,24 +10,13 @@ from __future__ import annotations
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..typing import Sampler as Sampler
 from .costmap import LocationCostmap
 from .workspace import Workspace
-
-
-@runtime_checkable
-class Sampler(Protocol):
-    """Yields cells of a costmap: ``(row, col)`` in its full grid."""
-
-    def cells(
-        self, costmap: LocationCostmap, rng: np.random.Generator
-    ) -> Iterator[tuple[int, int]]:
-        """Return an iterator over cells of ``costmap``, drawing randomness from ``rng``."""
-        ...
 
 
 class _RowTable:

@@ -20,7 +20,10 @@ Installed into every :class:`~spatial_designators.designators.Resolver` (cram-re
 The **costmap generator** (priority 20) samples the merged costmap of a designator: a
 designator with no ``desig-costmap`` solution yields no candidates (not an error); a product
 that vanishes ends the generator with a note that names the functions. The sampler is the
-designator's ``(sampler random|priority)`` property, else :attr:`CostmapSupport.choose_sampler`.
+designator's ``(sampler random|priority)`` property, else the resolver's sampler policy
+(:attr:`CostmapSupport.sampler`: ``"auto"`` asks the rule set installed with
+:meth:`CostmapSupport.set_auto_sampler`, random without one; ``"random"`` or ``"priority"``
+force that sampler).
 The **costmap validator** (priority 20) accepts a pose whose cell value divided by the
 maximum exceeds :attr:`CostmapSupport.threshold` (0.20, the thesis value) and whose z is
 within 1 mm of a candidate height (when the costmap has height generators).
@@ -30,8 +33,8 @@ from __future__ import annotations
 
 import dataclasses
 import weakref
-from collections.abc import Callable, Iterable, Iterator
-from typing import TYPE_CHECKING, Any, Literal
+from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING, Any, cast
 
 from ..costmaps import (
     CostFunction,
@@ -50,16 +53,15 @@ from ..errors import (
     NoCandidatesError,
     UnknownNameError,
 )
-from ..logic import RuleBase, Substitution, Symbol, substitute, to_python, walk
+from ..logic import HostPredicate, RuleBase, Substitution, Symbol, substitute, to_python, walk
 from ..pose import Pose
+from ..typing import SAMPLER_POLICIES, SAMPLERS, AutoSampler, SamplerName, SamplerPolicy
 from .designator import Designator
 from .verdicts import Verdict
 
 if TYPE_CHECKING:
     from .resolver import Resolver
 
-SamplerName = Literal["random", "priority"]
-SAMPLERS: tuple[SamplerName, ...] = ("random", "priority")
 
 #: The thesis's costmap validator threshold on value / max (later CRAM: 0.10).
 DEFAULT_COSTMAP_THRESHOLD = 0.20
@@ -86,20 +88,63 @@ _RULES = """
 class CostmapSupport:
     """The costmap machinery one resolver owns: cache, work buffers, sampler policy, threshold.
 
+    Args:
+        resolver: The resolver it serves.
+        sampler: The sampler policy for designators without a ``(sampler ...)`` property
+            (see :attr:`sampler`).
+
     Attributes:
         threshold: The costmap validator's threshold on ``value / max`` (0 to 1).
-        choose_sampler: Picks the sampler for a designator without a ``(sampler ...)``
-            property; returns ``"random"`` or ``"priority"``. Random by default.
+
+    Raises:
+        UnknownNameError: ``sampler`` is not a sampler policy
+            (:data:`~spatial_designators.typing.SAMPLER_POLICIES`).
     """
 
-    def __init__(self, resolver: Resolver) -> None:
+    def __init__(self, resolver: Resolver, *, sampler: SamplerPolicy = "auto") -> None:
+        if sampler not in SAMPLER_POLICIES:
+            raise UnknownNameError("sampler policy", sampler, SAMPLER_POLICIES)
         self._resolver = resolver
         self._workspace = Workspace()
         self._cache: weakref.WeakKeyDictionary[Designator, LocationCostmap | None] = (
             weakref.WeakKeyDictionary()
         )
         self.threshold = DEFAULT_COSTMAP_THRESHOLD
-        self.choose_sampler: Callable[[Designator], SamplerName] = lambda d: "random"
+        self._sampler: SamplerPolicy = sampler
+        self._auto: AutoSampler | None = None
+
+    @property
+    def sampler(self) -> SamplerPolicy:
+        """The sampler policy: ``"auto"``, ``"random"`` or ``"priority"`` (fixed at construction).
+
+        ``"auto"`` asks the automatic choice (:meth:`set_auto_sampler`; the relation rules
+        install one: priority for directional relations and table settings), random when none
+        is installed; the others force that sampler. A designator's own ``(sampler ...)``
+        property wins over every policy.
+        """
+        return self._sampler
+
+    def set_auto_sampler(self, choose: AutoSampler | None) -> None:
+        """Install the automatic sampler choice the ``"auto"`` policy asks (None: random).
+
+        A rule module calls this when it is installed; it does not change a forced policy.
+        """
+        if choose is not None and not callable(choose):
+            raise InvalidInputError(
+                f"the automatic sampler choice must be callable, got {choose!r}"
+            )
+        self._auto = choose
+
+    def choose_sampler(self, designator: Designator) -> SamplerName:
+        """The sampler the policy picks for ``designator`` (its ``(sampler ...)`` aside)."""
+        if self._sampler != "auto":
+            return self._sampler
+        if self._auto is None:
+            return "random"
+        name = self._auto(designator)
+        if name not in SAMPLERS:
+            raise UnknownNameError("sampler", name, SAMPLERS)
+        return name
 
     @property
     def rule_base(self) -> RuleBase:
@@ -123,7 +168,7 @@ class CostmapSupport:
         if first in self._cache:
             return self._cache[first]
         solution = self.rule_base.first("(merged-desig-costmap ?d ?cm)", {"?d": first})
-        cm = None if solution is None else solution["?cm"]
+        cm = None if solution is None else _costmap_arg(solution["?cm"], "merged-desig-costmap")
         self._cache[first] = cm
         return cm
 
@@ -219,12 +264,13 @@ def _add_function(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Subst
         raise InvalidInputError(f"costmap-add-function: not a CostFunction: {fn!r}")
     label = name.name if isinstance(name, Symbol) else name if isinstance(name, str) else None
     if label is not None and label != fn.name:
-        fn = dataclasses.replace(fn, name=label)
+        # cost functions are frozen dataclasses with a ``name`` field (CostFunction's contract)
+        fn = dataclasses.replace(cast(Any, fn), name=label)
     _costmap_arg(cm, "costmap-add-function").add_function(fn)
     return s
 
 
-def _adder(method: str, what: str):
+def _adder(method: str, what: str) -> HostPredicate:
     def handler(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Substitution | None:
         spec, cm = (walk(a, s) for a in args)
         generator = _call_factory(rb, substitute(spec, s), what)
@@ -240,9 +286,12 @@ def _merge(costmaps: Iterable[Any]) -> LocationCostmap:
     return merge(*[_costmap_arg(c, "merged-desig-costmap") for c in costmaps])
 
 
-def install_costmap_rules(resolver: Resolver) -> CostmapSupport:
-    """Install the costmap predicates, generator (20) and validator (20); return the support."""
-    support = CostmapSupport(resolver)
+def install_costmap_rules(resolver: Resolver, *, sampler: SamplerPolicy = "auto") -> CostmapSupport:
+    """Install the costmap predicates, generator (20) and validator (20); return the support.
+
+    ``sampler`` is the support's sampler policy (:attr:`CostmapSupport.sampler`).
+    """
+    support = CostmapSupport(resolver, sampler=sampler)
     rb = resolver.rule_base
     rb.register("make-costmap", support.make_costmap)
     rb.register("merge-costmaps", _merge)

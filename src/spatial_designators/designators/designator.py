@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Iterator
-from typing import TYPE_CHECKING, Any, ClassVar
+from collections.abc import Iterator, Sequence
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 from ..errors import DesignatorError
 from ..logic import Symbol, Term, to_term
@@ -22,6 +22,8 @@ if TYPE_CHECKING:
     from .resolver import Resolver, SolutionStream
 
 _UNSET: Any = object()
+
+_D = TypeVar("_D", bound="Designator")
 
 
 class Designator:
@@ -91,6 +93,20 @@ class Designator:
     def property_keys(self) -> list[str]:
         """The property keys, in order (repeated keys repeated)."""
         return [k for k, _ in self._properties]
+
+    def with_properties(self: _D, *pairs: Sequence[Any]) -> _D:
+        """A new, unresolved designator of the same kind and resolver, with ``pairs`` appended.
+
+        Each pair is ``(key, value)`` (``(key, v1, v2, ...)`` for several values), checked as
+        in a description; ``d.with_properties(("reachable-by", "pr2"))`` is the designator
+        ``((... d's properties ...) (reachable-by pr2))``. ``self`` is unchanged, and the new
+        designator is not in its chain.
+
+        Raises:
+            InvalidInputError: a pair is not ``(key value)``, or the total exceeds
+                :data:`~.description.MAX_PROPERTIES`.
+        """
+        return type(self)((*self._properties, *pairs), resolver=self._resolver)
 
     def description_text(self) -> str:
         """The description as s-expression text."""

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import InvalidInputError, UnknownNameError
 from ..logic import RuleBase
+from ..typing import DesignatorKind, SamplerPolicy
 from .description import DescriptionLike
 from .designator import DESIGNATOR_CLASSES, Designator
 from .keys import KeyTable
@@ -58,6 +59,10 @@ class Resolver:
             (:class:`~.keys.EmptyDescriptionError`, an ``InvalidInputError``) when they are
             referenced. Off by default, as generators of your own may need no description;
             a resolver of spatial descriptions (the :class:`SpatialReasoner`'s) turns it on.
+        sampler: The sampler policy of costmap designators without a ``(sampler ...)``
+            property: ``"auto"`` (default: the installed rule modules choose, see
+            :attr:`CostmapSupport.sampler <.costmap_rules.CostmapSupport.sampler>`),
+            ``"random"`` or ``"priority"``.
 
     Attributes:
         costmaps: The costmap machinery (:class:`CostmapSupport`): the sampler policy, the
@@ -72,6 +77,7 @@ class Resolver:
         max_seconds: float | None = None,
         rng: np.random.Generator | int | None = 0,
         refuse_empty: bool = False,
+        sampler: SamplerPolicy = "auto",
     ) -> None:
         from .costmap_rules import install_costmap_rules
         from .rules import install_designator_rules
@@ -85,7 +91,7 @@ class Resolver:
         self.refuse_empty = refuse_empty
         self.rng = rng if isinstance(rng, np.random.Generator) else _seeded(rng)
         install_designator_rules(self)
-        self.costmaps = install_costmap_rules(self)
+        self.costmaps = install_costmap_rules(self, sampler=sampler)
 
     # --- settings ----------------------------------------------------------------------------
 
@@ -132,7 +138,7 @@ class Resolver:
         name: str,
         function: Callable[..., Any],
         priority: float,
-        kinds: Iterable[str],
+        kinds: Iterable[DesignatorKind],
     ) -> None:
         if not callable(function):
             raise InvalidInputError(f"'{name}' must be callable, got {function!r}")
@@ -147,7 +153,7 @@ class Resolver:
         name: str,
         generator: Generator,
         priority: float = 10,
-        kinds: Iterable[str] = ("location",),
+        kinds: Iterable[DesignatorKind] = ("location",),
     ) -> None:
         """Register (or replace) generator ``name``: ``generator(designator) -> iterable``."""
         self._register(self._generators, name, generator, priority, kinds)
@@ -157,7 +163,7 @@ class Resolver:
         name: str,
         validator: Validator,
         priority: float = 10,
-        kinds: Iterable[str] = ("location",),
+        kinds: Iterable[DesignatorKind] = ("location",),
     ) -> None:
         """Register (or replace) validator ``name``: ``validator(designator, candidate)``.
 
@@ -187,11 +193,11 @@ class Resolver:
         """Disable generator or validator ``name`` (kept registered)."""
         self._entry(name).enabled = False
 
-    def generators(self, kind: str = "location") -> list[str]:
+    def generators(self, kind: DesignatorKind = "location") -> list[str]:
         """Names of the enabled generators for ``kind``, in running order."""
         return [e.name for e in self._active(self._generators, kind)]
 
-    def validators(self, kind: str = "location") -> list[str]:
+    def validators(self, kind: DesignatorKind = "location") -> list[str]:
         """Names of the enabled validators for ``kind``, in running order."""
         return [e.name for e in self._active(self._validators, kind)]
 
@@ -202,7 +208,9 @@ class Resolver:
 
     # --- keys --------------------------------------------------------------------------------
 
-    def register_keys(self, kind: str, keys: Iterable[str], *, single_valued: bool = False) -> None:
+    def register_keys(
+        self, kind: DesignatorKind, keys: Iterable[str], *, single_valued: bool = False
+    ) -> None:
         """Declare property keys that designators of ``kind`` may use.
 
         ``single_valued``: each key takes one value (repeats of one value allowed); a
@@ -211,11 +219,11 @@ class Resolver:
         """
         self._keys.declare(kind, keys, single_valued=single_valued)
 
-    def known_keys(self, kind: str = "location") -> frozenset[str]:
+    def known_keys(self, kind: DesignatorKind = "location") -> frozenset[str]:
         """The property keys designators of ``kind`` may use."""
         return self._keys.known(kind)
 
-    def single_valued_keys(self, kind: str = "location") -> frozenset[str]:
+    def single_valued_keys(self, kind: DesignatorKind = "location") -> frozenset[str]:
         """The property keys of ``kind`` that take one value."""
         return self._keys.single_valued(kind)
 
@@ -255,7 +263,7 @@ class Resolver:
             self._max_seconds,
         )
 
-    def resolve(self, description: DescriptionLike, kind: str = "location") -> Any:
+    def resolve(self, description: DescriptionLike, kind: DesignatorKind = "location") -> Any:
         """Build a designator of ``kind`` and return its first solution."""
         cls = DESIGNATOR_CLASSES.get(kind)
         if cls is None:

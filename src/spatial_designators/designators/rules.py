@@ -16,12 +16,13 @@ Installed into every :class:`~spatial_designators.designators.Resolver`'s rule b
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
-from ..logic import RuleBase, Substitution, Symbol, Var, unify, walk
+from ..logic import HostPredicate, RuleBase, Substitution, Symbol, Var, unify, walk
 from ..pose import Pose
+from ..typing import DESIGNATOR_KINDS, DesignatorKind
 from .designator import Designator
 from .verdicts import Verdict
 
@@ -115,7 +116,7 @@ def _desig_prop(rb: RuleBase, args: tuple[Any, ...], subst: Substitution) -> Ite
             yield s
 
 
-def _kind_test(kind: str):
+def _kind_test(kind: DesignatorKind) -> HostPredicate:
     def test(rb: RuleBase, args: tuple[Any, ...], subst: Substitution) -> Iterator[Substitution]:
         if len(args) == 1:
             d = walk(args[0], subst)
@@ -140,6 +141,15 @@ def grounding_solutions(rb: RuleBase, predicate: str, designator: Designator) ->
         yield solution["?solution"]
 
 
+def _grounding_generator(rb: RuleBase, predicate: str) -> Callable[[Designator], Iterator[Any]]:
+    """The generator of the solutions of ``(PREDICATE designator ?solution)``."""
+
+    def generate(designator: Designator) -> Iterator[Any]:
+        return grounding_solutions(rb, predicate, designator)
+
+    return generate
+
+
 def install_designator_rules(resolver: Resolver) -> None:
     """Install the designator predicates, grounding rules, generators and validator."""
     rb = resolver.rule_base
@@ -154,13 +164,10 @@ def install_designator_rules(resolver: Resolver) -> None:
     resolver.register_keys("object", OBJECT_KEYS)
     resolver.register_keys("action", ACTION_KEYS)
 
-    for kind in ("location", "object", "action"):
+    for kind in DESIGNATOR_KINDS:
         predicate = f"{kind}-grounding"
         resolver.register_generator(
-            predicate,
-            lambda d, p=predicate: grounding_solutions(rb, p, d),
-            priority=10,
-            kinds=(kind,),
+            predicate, _grounding_generator(rb, predicate), priority=10, kinds=(kind,)
         )
 
     def grounding_validator(designator: Designator, candidate: Any) -> Verdict:

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import copy
 import os
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from importlib import resources
@@ -48,10 +49,10 @@ from .schema import (
     type_to_table,
 )
 
-try:
+if sys.version_info >= (3, 11):
     import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib  # type: ignore[no-redef]
+else:  # Python 3.10: the same parser, packaged
+    import tomli as tomllib
 
 DEFAULT_FILE = "default.toml"
 """The name of the packaged default knowledge file (in this package's folder)."""

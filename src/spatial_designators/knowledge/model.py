@@ -8,19 +8,12 @@ hand.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, NamedTuple, TypeAlias
+from typing import NamedTuple
 
-ShapeClass: TypeAlias = Literal["circle", "rectangle", "oval", "complex"]
-"""How an object's "size" is derived from its footprint (reference 5.4)."""
-
-SHAPE_CLASSES: tuple[ShapeClass, ...] = ("circle", "rectangle", "oval", "complex")
-"""The valid shape classes."""
-
-SupportSide: TypeAlias = Literal["+", "-"]
-"""The side of a support's short axis where table-setting slots are filled first (5.5)."""
-
-SUPPORT_SIDES: tuple[SupportSide, ...] = ("+", "-")
-"""The valid preferred sides."""
+from ..typing import SHAPE_CLASSES as SHAPE_CLASSES
+from ..typing import SUPPORT_SIDES as SUPPORT_SIDES
+from ..typing import ShapeClass as ShapeClass
+from ..typing import SupportSide as SupportSide
 
 DEFAULT_ENTRY = "default"
 """The reserved entry name of the fallback entries (``[types.default]`` and friends)."""

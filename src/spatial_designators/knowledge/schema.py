@@ -90,7 +90,7 @@ class _Number:
 
     def check(self, path: str, value: object) -> float:
         ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-        f = float(value) if ok else math.nan  # type: ignore[arg-type]
+        f = float(value) if isinstance(value, (int, float)) and ok else math.nan
         if ok and math.isfinite(f):
             low_ok = (
                 self.minimum is None
@@ -138,6 +138,11 @@ def _numbers(path: str, value: object, n: int, check: _Number) -> tuple[float, .
     if isinstance(value, (list, tuple)) and len(value) == n:
         return tuple(check.check(f"{path}[{i}]", v) for i, v in enumerate(value))
     raise KnowledgeValueError(path, f"must be a list of {n} numbers, got {value!r}")
+
+
+def _xyz(values: tuple[float, ...]) -> tuple[float, float, float]:
+    x, y, z = values
+    return (x, y, z)
 
 
 def _table(path: str, value: object, known: Iterable[str] | None = None) -> Mapping[str, Any]:
@@ -260,7 +265,7 @@ def parse_type(name: str, raw: object, path: str | None = None) -> ObjectTypeInf
         nominal_extents_m=(
             None
             if extents is None
-            else _numbers(f"{path}.nominal_extents_m", extents, 3, NON_NEGATIVE)  # type: ignore[arg-type]
+            else _xyz(_numbers(f"{path}.nominal_extents_m", extents, 3, NON_NEGATIVE))
         ),
     )
 

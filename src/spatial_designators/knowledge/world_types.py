@@ -27,11 +27,12 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Mapping
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from ..errors import SpatialDesignatorError
+from ..typing import TypeShape, WorldWithTypes
 from .base import Knowledge
 from .model import DEFAULT_ENTRY
 
@@ -45,24 +46,6 @@ FALLBACK_PADDING_M = 0.01
 """Padding (m) of a derived entry when the knowledge base has no ``default`` type."""
 
 _ENTRY_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
-
-
-class _TypeShape(Protocol):
-    points_in_object: np.ndarray
-
-    @property
-    def size_m(self) -> tuple[float, float, float]: ...
-
-
-class _TypeRegistry(Protocol):
-    @property
-    def names(self) -> tuple[str, ...]: ...
-
-    def shape(self, name: str) -> _TypeShape: ...
-
-
-class _WorldLike(Protocol):
-    object_types: _TypeRegistry
 
 
 def footprint_area_m2(points_xy: np.ndarray) -> float:
@@ -99,7 +82,7 @@ def is_round_footprint(points_in_object: np.ndarray) -> bool:
     return bool(footprint_area_m2(xy) <= ROUND_FILL_RATIO * ex * ey)
 
 
-def derived_type_entry(knowledge: Knowledge, shape: _TypeShape) -> dict[str, Any]:
+def derived_type_entry(knowledge: Knowledge, shape: TypeShape) -> dict[str, Any]:
     """The ``types.<name>`` table (see the module) for a type of geometry ``shape``."""
     default = knowledge.types.get(DEFAULT_ENTRY)
     round_footprint = is_round_footprint(shape.points_in_object)
@@ -118,7 +101,7 @@ def derived_type_entry(knowledge: Knowledge, shape: _TypeShape) -> dict[str, Any
     return entry
 
 
-def knowledge_for_world(knowledge: Knowledge, world: _WorldLike) -> Knowledge:
+def knowledge_for_world(knowledge: Knowledge, world: WorldWithTypes) -> Knowledge:
     """Return ``knowledge`` with a derived entry for each world type it does not know.
 
     Args:

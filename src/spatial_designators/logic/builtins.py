@@ -149,10 +149,8 @@ def _call_host(name: str, fn: Callable, values: list[Any]) -> Any:
         raise
     except Exception as e:
         shown = ", ".join(repr(v) for v in values)
-        err = HostCallError(f"host function '{name}' raised {type(e).__name__}: {e} ({shown})")
-        err.function = name  # type: ignore[attr-defined]
-        err.arguments = tuple(values)  # type: ignore[attr-defined]
-        raise err from e
+        message = f"host function '{name}' raised {type(e).__name__}: {e} ({shown})"
+        raise HostCallError(message, function=name, arguments=tuple(values)) from e
 
 
 def _py_fun(rb: RuleBase, args: Args, s: Substitution) -> Substitution | None:

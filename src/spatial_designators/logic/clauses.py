@@ -98,9 +98,10 @@ def unify_head(
             if len(term) != len(items):
                 return None
             for c, x in zip(items, term, strict=True):
-                s = unify_head(c, x, env, s, counter)  # type: ignore[assignment]
-                if s is None:
+                step = unify_head(c, x, env, s, counter)
+                if step is None:
                     return None
+                s = step
             return s
         if isinstance(term, Var):
             if term.anonymous:

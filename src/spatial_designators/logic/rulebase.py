@@ -9,9 +9,10 @@ from typing import Any
 from ..errors import InvalidInputError
 from .builtins import BUILTINS, DEFAULT_FUNCTIONS
 from .clauses import Clause, Predicate
+from .control import CLAUSES, CONTROL, CONTROL_ARITY, DET, NONDET
 from .errors import InvalidClauseError, UnknownFunctionError
 from .reader import read, read_all
-from .solver import CLAUSES, CONTROL, CONTROL_ARITY, DET, NONDET, Machine
+from .solver import Machine
 from .substitution import Substitution
 from .terms import FreshVar, Term, Var, term_variables, to_python, to_term
 from .unify import substitute

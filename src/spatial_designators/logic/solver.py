@@ -33,12 +33,35 @@ even where the depth is not (left recursion, a goal with endless solutions).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from types import MappingProxyType
 from typing import Any
 
 from ..errors import HostCallError, SpatialDesignatorError, UnknownPredicateError
 from .clauses import UNSET, Build, Predicate, Slot, index_key, instantiate, unify_head
 from .compare import unique_terms
+from .control import (
+    AND,
+    CALL,
+    CLAUSES,
+    CP_BRANCH,
+    CP_CLAUSES,
+    CP_COLLECT,
+    CP_ITER,
+    CP_RESUME,
+    CP_SOFT,
+    CUT,
+    DET,
+    FAIL,
+    FINDALL,
+    FORALL,
+    ITE,
+    NONDET,
+    NOT,
+    ONCE,
+    OR,
+    SETOF,
+    SOFT,
+    TRUE,
+)
 from .errors import (
     BuiltinArgumentError,
     InvalidClauseError,
@@ -50,33 +73,6 @@ from .reader import to_text
 from .substitution import Substitution, walk
 from .terms import Symbol, Term, Var
 from .unify import substitute, unify
-
-# Entry kinds of the predicate table.
-CONTROL, DET, NONDET, CLAUSES = 0, 1, 2, 3
-
-(AND, OR, NOT, TRUE, FAIL, CUT, ONCE, CALL, ITE, SOFT, FINDALL, BAGOF, SETOF, FORALL) = range(14)
-
-CONTROL_ARITY: MappingProxyType[str, tuple[int, int, int]] = MappingProxyType(
-    {  # name -> (code, minimum arity, maximum arity)
-        "and": (AND, 0, 1 << 30),
-        "or": (OR, 0, 1 << 30),
-        "not": (NOT, 1, 1),
-        "true": (TRUE, 0, 0),
-        "fail": (FAIL, 0, 0),
-        "cut": (CUT, 0, 0),
-        "once": (ONCE, 1, 1),
-        "call": (CALL, 1, 1 << 30),
-        "->": (ITE, 2, 3),
-        "*->": (SOFT, 2, 3),
-        "findall": (FINDALL, 3, 3),
-        "bagof": (BAGOF, 3, 3),
-        "setof": (SETOF, 3, 3),
-        "forall": (FORALL, 2, 2),
-    }
-)
-
-# Choice-point kinds.
-CP_ITER, CP_CLAUSES, CP_BRANCH, CP_RESUME, CP_SOFT, CP_COLLECT = range(6)
 
 # Internal frames: (marker, data...) tuples whose head is not a Symbol.
 _COMMIT, _DISABLE, _COLLECT = object(), object(), object()
@@ -109,12 +105,8 @@ class Machine:
         if isinstance(error, RecursionError):
             return SolveDepthError(self.max_depth, (Symbol(name), *args), python_stack=True)
         shown = " ".join(to_text(a)[:200] for a in args)
-        err = HostCallError(
-            f"{kind} '{name}' raised {type(error).__name__}: {error} (arguments: {shown})"
-        )
-        err.function = name  # type: ignore[attr-defined]
-        err.arguments = args  # type: ignore[attr-defined]
-        return err
+        message = f"{kind} '{name}' raised {type(error).__name__}: {error} (arguments: {shown})"
+        return HostCallError(message, function=name, arguments=args)
 
     def unknown(self, name: str, arity: int) -> UnknownPredicateError:
         """Return the error for calling ``name/arity``, listing the known predicates."""
@@ -138,7 +130,7 @@ class Machine:
             clause = cands[i]
             i += 1
             env = [UNSET] * clause.nvars
-            s2: Substitution | None = s
+            s2 = s
             j = 0
             for code in clause.args:
                 j += 1
@@ -151,20 +143,20 @@ class Machine:
                     env[code.index] = arg  # first occurrence: alias the caller's argument
                     continue
                 if type(code) is Slot or type(code) is Build:
-                    s2 = unify_head(code, arg, env, s2, counter)  # type: ignore[arg-type]
+                    step = unify_head(code, arg, env, s2, counter)
                 else:  # a ground argument
-                    s2 = unify(code, arg, s2)  # type: ignore[arg-type]
-                if s2 is None:
-                    break
-            if s2 is None:
-                continue
-            height = len(cps)
-            if i < n:
-                cps.append((CP_CLAUSES, goal, s, cands, i, depth, cont))
-            d = depth + 1
-            for code in reversed(clause.body):
-                cont = (instantiate(code, env, counter), d, height, cont)
-            return s2, cont
+                    step = unify(code, arg, s2)
+                if step is None:
+                    break  # this clause fails: try the next
+                s2 = step
+            else:  # every head argument unified
+                height = len(cps)
+                if i < n:
+                    cps.append((CP_CLAUSES, goal, s, cands, i, depth, cont))
+                d = depth + 1
+                for code in reversed(clause.body):
+                    cont = (instantiate(code, env, counter), d, height, cont)
+                return s2, cont
         return None
 
     def call_goal(self, goal: Term, s: Substitution) -> tuple:
@@ -352,7 +344,7 @@ class Machine:
                 return (goal[1], depth, height, ((_COMMIT, height), depth, barrier, then))
             if code == ITE:
                 cps.append((CP_RESUME, s, (goal[3], depth, barrier, cont)))
-                marker = (_COMMIT, height)
+                marker: tuple[object, object] = (_COMMIT, height)
             else:
                 cell = [True]
                 cps.append((CP_SOFT, cell, s, (goal[3], depth, barrier, cont)))

@@ -107,7 +107,7 @@ class Substitution(Mapping[Var, Term]):
     def __contains__(self, var: object) -> bool:
         return isinstance(var, Var) and self.lookup(var, _UNBOUND) is not _UNBOUND
 
-    def get(self, var: Var, default: Any = None) -> Any:  # type: ignore[override]
+    def get(self, var: Var, default: Any = None) -> Any:
         """Return the term ``var`` is directly bound to, or ``default``."""
         return self.lookup(var, default)
 

@@ -37,6 +37,7 @@ class Symbol:
 
     __slots__ = ("_hash", "name")
     name: str
+    _hash: int
 
     def __init__(self, name: str) -> None:
         if type(name) is not str:
@@ -74,6 +75,7 @@ class Var:
     __slots__ = ("_hash", "anonymous", "name")
     name: str
     anonymous: bool
+    _hash: int
 
     def __init__(self, name: str) -> None:
         if type(name) is not str or VAR_NAME.fullmatch(name) is None:
@@ -100,7 +102,7 @@ class Var:
     def __str__(self) -> str:
         return self.name
 
-    def __reduce__(self) -> tuple[type, tuple[str]]:
+    def __reduce__(self) -> tuple[type, tuple[object, ...]]:
         return (Var, (self.name,))
 
 
@@ -112,7 +114,7 @@ class FreshVar(Var):
 
     __slots__ = ("serial",)
     serial: int
-    anonymous = False  # type: ignore[misc]  # shadows the slot: a fresh variable always binds
+    anonymous = False  # shadows the slot: a fresh variable always binds
 
     def __init__(self, name: str, serial: int = 0) -> None:
         _VAR_NAME_SLOT.__set__(self, name)
@@ -127,7 +129,7 @@ class FreshVar(Var):
     def __str__(self) -> str:
         return f"{self.name}_{self.serial}"
 
-    def __reduce__(self) -> tuple[type, tuple[str, int]]:  # type: ignore[override]
+    def __reduce__(self) -> tuple[type, tuple[str, int]]:
         return (FreshVar, (self.name, self.serial))
 
 

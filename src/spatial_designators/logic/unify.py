@@ -40,7 +40,7 @@ def atoms_equal(a: Term, b: Term) -> bool:
     return leaf_equal(a, b)
 
 
-def _bind_vars(a: Term, b: Term, s: Substitution) -> Substitution | None:
+def _bind_vars(a: Term, b: Term, s: Substitution) -> Substitution:
     """Unify two walked terms of which at least one is a variable."""
     if isinstance(a, Var):
         if a.anonymous or (isinstance(b, Var) and (b.anonymous or a == b)):
@@ -80,7 +80,7 @@ def unify(a: Term, b: Term, subst: Substitution) -> Substitution | None:
         if x is y:
             continue
         if isinstance(x, Var) or isinstance(y, Var):
-            s = _bind_vars(x, y, s)  # type: ignore[assignment]
+            s = _bind_vars(x, y, s)
             continue
         if type(x) is tuple:
             if type(y) is not tuple or len(x) != len(y):

@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
 from ..errors import InvalidInputError, UnknownNameError
 
 
-def finite(value: object, what: str) -> float:
-    """``value`` as a finite float, else :class:`InvalidInputError`."""
+def finite(value: Any, what: str) -> float:
+    """``value`` (anything ``float()`` takes) as a finite float, else :class:`InvalidInputError`."""
     try:
-        f = float(value)  # type: ignore[arg-type]
+        f = float(value)
     except (TypeError, ValueError) as e:
         raise InvalidInputError(f"{what} must be a finite number, got {value!r}") from e
     if isinstance(value, bool) or not math.isfinite(f):

@@ -189,7 +189,9 @@ class RelationContext:
         if name is not None and not isinstance(name, str):
             raise InvalidInputError(f"(for {name!r}): expected an object name")
         in_world = name is not None and name in self.world.object_names
-        if in_world:
+        if name is None:  # then (type T) is given (see above)
+            type_name = str(explicit_type)
+        elif in_world:
             type_name = self.world.object_type(name)
         elif explicit_type is not None:
             type_name = str(explicit_type)

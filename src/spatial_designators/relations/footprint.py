@@ -138,15 +138,16 @@ def placed_footprint(ctx: RelationContext, placed: PlacedInfo) -> Footprint:
     """The footprint of a designator's placed object (see the module docstring)."""
     info = placed.type_info
     round_ = info is None or info.shape == "circle"
-    known = placed.type is not None and placed.type in ctx.world.object_types.names
+    registry = ctx.world.object_types
+    known = placed.type if placed.type is not None and placed.type in registry.names else None
     if round_:
-        if known:
-            box = ctx.world.object_types.shape(placed.type).box_in_object  # type: ignore[arg-type]
+        if known is not None:
+            box = registry.shape(known).box_in_object
             hx, hy = box.half_extents_m[:2]
             return disc(max(hx, hy), box.center.position[:2])
         return disc(0.5 * max(placed.extents_xy_m))
-    if known:
-        points = ctx.world.object_types.shape(placed.type).points_in_object  # type: ignore[arg-type]
+    if known is not None:
+        points = registry.shape(known).points_in_object
         return Footprint(np.ascontiguousarray(points[:, :2], dtype=float))
     return rectangle(placed.extents_xy_m)
 

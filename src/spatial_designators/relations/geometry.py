@@ -19,8 +19,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidInputError
+from ..typing import AXES, DIRECTIONAL_RELATIONS, EDGES, PREDICATES, Axis, Edge, Predicate
 from ._checks import choice, finite, size_xy, xy
-from .typing import AXES, DIRECTIONAL_RELATIONS, EDGES, PREDICATES, Axis, Edge, Predicate
 
 _AXIS_TABLE: MappingProxyType[tuple[str, str], tuple[Axis, Predicate]] = MappingProxyType(
     {

@@ -15,9 +15,9 @@ from numpy.typing import ArrayLike
 
 from ..costmaps.generators import yaw_offsets as yaw_offsets
 from ..pose import normalize_angle
+from ..typing import EDGES, Edge
 from ._checks import choice, finite
 from .geometry import closest_edge
-from .typing import EDGES, Edge
 
 EDGE_YAWS_RAD: MappingProxyType[str, float] = MappingProxyType(
     {"front": 0.0, "back": math.pi, "left": 1.5 * math.pi, "right": 0.5 * math.pi}

@@ -1,7 +1,8 @@
-"""Install every relation rule module, the relation validators and the sampler policy.
+"""Install every relation rule module, the relation validators and the automatic sampler.
 
-Sampler policy (the thesis's future work, automated): a designator without a
-``(sampler random|priority)`` property is sampled
+Automatic sampler choice (the thesis's future work, automated), used by the resolver's
+``"auto"`` sampler policy: a designator without a ``(sampler random|priority)`` property is
+sampled
 
 * by **priority** (best cell first, each cell once) when it has a directional relation
   (``left-of``, ``right-of``, ``in-front-of``, ``behind``) or a ``(context table-setting)``:
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..typing import SamplerName
 from . import (
     rules_directional,
     rules_distance,
@@ -32,7 +34,7 @@ RELATION_KEYS = ("left-of", "right-of", "in-front-of", "behind", "near", "far-fr
 PRIORITY_KEYS = frozenset(rules_directional.DIRECTIONS)
 
 
-def choose_sampler(designator: Designator) -> str:
+def choose_sampler(designator: Designator) -> SamplerName:
     """The automatic sampler of a designator (see the module docstring)."""
     keys = set(designator.property_keys())
     if keys & PRIORITY_KEYS or designator.get("context") == "table-setting":
@@ -41,10 +43,10 @@ def choose_sampler(designator: Designator) -> str:
 
 
 def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
-    """Install the relation modules, validators and sampler policy into ``resolver``."""
+    """Install the relation modules, validators and automatic sampler choice into ``resolver``."""
     rb = resolver.rule_base
     rb.add("\n".join(f"(relation-key {k})" for k in RELATION_KEYS), module="relations")
     for module in (rules_on, rules_directional, rules_distance, rules_table_setting, rules_placed):
         module.install(resolver, ctx)
     validators.install(resolver, ctx)
-    resolver.costmaps.choose_sampler = choose_sampler
+    resolver.costmaps.set_auto_sampler(choose_sampler)

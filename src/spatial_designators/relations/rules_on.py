@@ -23,6 +23,7 @@ import numpy as np
 from ..costmaps import FunctionCost, OrientedBoxCost, constant_height_generator
 from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
 from ..logic import RuleBase, Substitution, Symbol, unify, walk
+from ..typing import HeightGenerator
 from .context import RelationContext
 from .footprint import allowed_frame_box, placed_footprint, placed_yaws
 from .properties import single
@@ -117,7 +118,7 @@ def side(ctx: RelationContext, side_name: str, designator: Designator) -> Functi
     return FunctionCost(f"side-{side_name}-{surface.name}", SIDE_SCORE, values)
 
 
-def height(ctx: RelationContext, surface_name: str, designator: Designator):
+def height(ctx: RelationContext, surface_name: str, designator: Designator) -> HeightGenerator:
     """Constant height: the placed object's frame z when it rests on the surface, m."""
     surface = ctx.surface(surface_name)
     return constant_height_generator(ctx.resting_z(ctx.placed(designator), surface))
@@ -131,7 +132,9 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
     rb.register("surface-side", lambda s, d: side(ctx, s, d))
     rb.register("floor-height", lambda d: constant_height_generator(ctx.floor_z(ctx.placed(d))))
 
-    def reference_support(rb: RuleBase, args: tuple[Any, ...], s: Substitution):
+    def reference_support(
+        rb: RuleBase, args: tuple[Any, ...], s: Substitution
+    ) -> Substitution | None:
         ref = walk(args[0], s)
         if isinstance(ref, Symbol):
             support = ctx.reference(ref.name).support

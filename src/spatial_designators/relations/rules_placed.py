@@ -26,8 +26,8 @@ from .properties import single
 from .rules_directional import viewer_xy
 
 if TYPE_CHECKING:
-    from ..costmaps.typing import OrientationGenerator
     from ..designators import Designator, Resolver
+    from ..typing import OrientationGenerator
 
 MODULE = "relations.placed"
 

@@ -94,6 +94,8 @@ def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:
             d = np.sqrt((x_m - sx) ** 2 + (y_m - sy) ** 2)
             v = np.where(d <= radius, 1.0 - RIM_DROP * d / radius, 0.0)
             best = v if best is None else np.maximum(best, v)
+        if best is None:  # no slot point
+            return np.zeros(np.broadcast(x_m, y_m).shape)
         return best
 
     bounds = (px.min() - radius, py.min() - radius, px.max() + radius, py.max() + radius)

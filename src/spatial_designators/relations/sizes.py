@@ -13,7 +13,8 @@ from typing import NamedTuple
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
-from ..knowledge.model import SHAPE_CLASSES, ObjectTypeInfo
+from ..knowledge.model import ObjectTypeInfo
+from ..typing import SHAPE_CLASSES, ShapeClass
 from ._checks import choice, non_negative, xy
 
 
@@ -24,7 +25,7 @@ class RadiusRange(NamedTuple):
     max_m: float
 
 
-def object_size(shape: str, extents_xy_m: ArrayLike, handle_size_m: float = 0.0) -> float:
+def object_size(shape: ShapeClass, extents_xy_m: ArrayLike, handle_size_m: float = 0.0) -> float:
     """Return the size (m) of an object from its shape class and extents (reference 5.4).
 
     Args:

@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidInputError
-from ..knowledge.model import SUPPORT_SIDES
+from ..typing import SUPPORT_SIDES, SupportSide
 from ._checks import choice, finite, non_negative, positive, size_xy, xy
 
 _FLOOR_EPSILON = 1e-9
@@ -27,12 +28,12 @@ _DISC_TOLERANCE_M = 1e-9
 
 
 def _padded_region(
-    support_size_xy: ArrayLike, paddings: ArrayLike
+    support_size_xy: ArrayLike, paddings: Iterable[float]
 ) -> tuple[tuple[float, float], tuple[float, float]]:
     """Return the padded size (Px, Py) and the offset o (support point = q - o), metres."""
     dx, dy = size_xy(support_size_xy, "support_size_xy")
     try:
-        pads = [float(p) for p in paddings]  # type: ignore[union-attr]
+        pads = [float(p) for p in paddings]
     except TypeError as e:
         raise InvalidInputError(
             f"paddings must be 4 numbers (x+, x-, y+, y-), got {paddings!r}"
@@ -48,7 +49,7 @@ def _padded_region(
     return (px, py), (0.5 * (xp - xm), 0.5 * (yp - ym))
 
 
-def max_slot_count(support_size_xy: ArrayLike, paddings: ArrayLike, min_slot_m: float) -> int:
+def max_slot_count(support_size_xy: ArrayLike, paddings: Iterable[float], min_slot_m: float) -> int:
     """``N_max = 2 * floor(long side of the padded region / min_slot_m)`` (reference 5.5)."""
     (px, py), _ = _padded_region(support_size_xy, paddings)
     ratio = max(px, py) / positive(min_slot_m, "min_slot_m")
@@ -57,11 +58,11 @@ def max_slot_count(support_size_xy: ArrayLike, paddings: ArrayLike, min_slot_m: 
 
 def slot_points(
     support_size_xy: ArrayLike,
-    paddings: ArrayLike,
+    paddings: Iterable[float],
     n: int,
     min_slot_m: float,
     max_slot_m: float,
-    preferred_side: str = "+",
+    preferred_side: SupportSide = "+",
 ) -> NDArray[np.float64]:
     """Return the slot points of a table setting, in the support frame (reference 5.5, HEAD).
 

@@ -99,7 +99,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         placed = ctx.placed(designator)
         if placed.type is None or placed.type not in ctx.world.object_types.names:
             return Verdict.UNKNOWN
-        if placed.in_world:
+        if placed.in_world and placed.name is not None:
             report = ctx.world.contacts(placed.name, candidate)
         else:
             report = ctx.world.probe_contacts(placed.type, candidate)

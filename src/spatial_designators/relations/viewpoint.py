@@ -22,9 +22,9 @@ import math
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
+from ..typing import Axis, Predicate
 from ._checks import xy
 from .geometry import relation_axis
-from .typing import Axis, Predicate
 
 
 def viewpoint_axis(

@@ -24,8 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import InvalidInputError
+from ...typing import Bounds
 from ..grid import Grid
-from ..typing import Bounds
 from ..workspace import Workspace
 
 MATRIX_DTYPE = np.float32
@@ -138,4 +138,5 @@ def check_bounds(b: Bounds, what: str) -> Bounds:
         raise InvalidInputError(
             f"{what} must be (xmin, ymin, xmax, ymax) with min <= max, got {b!r}"
         )
-    return out  # type: ignore[return-value]
+    xmin, ymin, xmax, ymax = out
+    return (xmin, ymin, xmax, ymax)

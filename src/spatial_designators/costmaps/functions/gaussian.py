@@ -6,6 +6,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import KW_ONLY, dataclass
 from functools import cached_property
+from typing import cast
 
 import numpy as np
 
@@ -72,7 +73,8 @@ class GaussianCost(CostFunction):
     ) -> GaussianCost:
         """The reference's ``location(pose, sigma)``: covariance ``diag(sigma^2, sigma^2)``."""
         s2 = float(sigma_m) ** 2
-        return cls(tuple(mean_xy_m), ((s2, 0.0), (0.0, s2)), name=name, score=score)
+        mean = cast(tuple[float, float], tuple(mean_xy_m))  # checked (2 or 3) by __post_init__
+        return cls(mean, ((s2, 0.0), (0.0, s2)), name=name, score=score)
 
     @cached_property
     def peak(self) -> float:

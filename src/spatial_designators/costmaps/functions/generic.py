@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import InvalidInputError
+from ...typing import Bounds
 from ..grid import Grid
-from ..typing import Bounds
 from ..workspace import Workspace
 from .base import CostFunction, check_bounds
 

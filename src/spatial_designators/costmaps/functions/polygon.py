@@ -10,8 +10,8 @@ from typing import ClassVar
 import numpy as np
 
 from ...errors import InvalidInputError
+from ...typing import Bounds
 from ..grid import Grid
-from ..typing import Bounds
 from ..workspace import Workspace
 from .base import CostFunction
 
@@ -57,7 +57,7 @@ class PolygonCost(CostFunction):
     @classmethod
     def from_sequence(
         cls,
-        vertices_xy_m: Sequence[Sequence[float]],
+        vertices_xy_m: Sequence[Sequence[float]] | np.ndarray,
         *,
         invert: bool = False,
         name: str = "",
@@ -110,7 +110,7 @@ class PolygonCost(CostFunction):
         t = np.sort(self._crossings(grid.ys), axis=1)  # (rows, edges), inf last
         n = grid.cols
         # First column whose centre is >= t (searching the centre vector itself).
-        first = np.searchsorted(grid.xs, t.ravel(), side="left").reshape(t.shape)
+        first: np.ndarray = np.searchsorted(grid.xs, t.ravel(), side="left").reshape(t.shape)
         pairs = first.shape[1] // 2
         live = np.flatnonzero(first[:, 0] < n) if pairs else np.empty(0, np.intp)
         if live.size == 0:

@@ -9,9 +9,9 @@ from typing import ClassVar
 import numpy as np
 
 from ...errors import InvalidInputError
+from ...typing import Bounds
 from ..grid import Grid
 from ..morphology import dilate_disc
-from ..typing import Bounds
 from ..workspace import Workspace
 from .base import MATRIX_DTYPE, CostFunction
 

@@ -17,8 +17,8 @@ from typing import ClassVar, get_args
 import numpy as np
 
 from ...errors import InvalidInputError
+from ...typing import Axis, Bounds, Comparison
 from ..grid import Grid
-from ..typing import Axis, Bounds, Comparison
 from ..workspace import Workspace
 from ._rows import apply_row_intervals, centre_columns, centre_range, keep_block
 from .base import CostFunction
@@ -245,11 +245,11 @@ class OrientedBoxCost(CostFunction):
             ex, ey = (a, b) if abs(s) < 1e-12 else (b, a)
             cx, cy = self.centre_xy_m
             r0, r1 = centre_range(grid.ys, cy - ey, cy + ey)
-            c0, c1 = centre_range(grid.xs, cx - ex, cx + ex)
+            k0, k1 = centre_range(grid.xs, cx - ex, cx + ex)
             if not self.invert:
-                keep_block(out, r0, r1, c0, c1)
+                keep_block(out, r0, r1, k0, k1)
             else:
-                out[r0:r1, c0:c1] = 0.0
+                out[r0:r1, k0:k1] = 0.0
             return
         _, ymin, _, ymax = self._aabb()
         band = centre_range(grid.ys, ymin, ymax)
