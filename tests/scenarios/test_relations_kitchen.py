@@ -154,7 +154,8 @@ def test_sampler_choice_is_automatic_and_overridable(reasoner):
     assert cm.choose_sampler(reasoner.location("((near plate-1) (for cup-1))")) == "random"
     table = f"((on {ISLAND}) (context table-setting) (object-count 4) (for plate-2))"
     assert cm.choose_sampler(reasoner.location(table)) == "priority"
-    a = reasoner.resolve(FORK[:-1] + " (sampler random))", n=5).solutions
+    a = reasoner.resolve(reasoner.location(FORK).with_properties(("sampler", "random")), n=5)
+    a = a.solutions
     b = reasoner.resolve(FORK, n=5).solutions
     assert [p.pose_in_world for p in a] != [p.pose_in_world for p in b]
 
