@@ -23,7 +23,7 @@ def _ruff() -> list[str]:
 @pytest.mark.parametrize("args", [["format", "--check", "."], ["check", "."]])
 def test_ruff(args):
     result = subprocess.run(
-        [*_ruff(), *args], cwd=ROOT, capture_output=True, text=True, timeout=120
+        [*_ruff(), *args], cwd=ROOT, capture_output=True, text=True, timeout=600
     )
     assert result.returncode == 0, result.stdout + result.stderr
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import SupportsFloat
 
 import numpy as np
 
@@ -38,9 +39,18 @@ def _shown(value: object, limit: int = 80) -> str:
     return text if len(text) <= limit else f"{text[: limit - 20]}...{text[-12:]}"
 
 
+def _number(value: object) -> float:
+    """``value`` as a float; text and booleans are not numbers (``"1"``, ``True``)."""
+    if isinstance(value, str | bytes | bool | np.bool_) or not isinstance(value, SupportsFloat):
+        raise TypeError(f"not a number: {value!r}")
+    return float(value)
+
+
 def _finite_tuple(values: Sequence[float] | np.ndarray, n: int, what: str) -> tuple[float, ...]:
+    if isinstance(values, str | bytes):
+        raise InvalidInputError(f"{what} must be {n} finite numbers, got {_shown(values)}")
     try:
-        out = tuple(float(v) for v in values)
+        out = tuple(_number(v) for v in values)
     except (TypeError, ValueError, OverflowError) as e:
         raise InvalidInputError(f"{what} must be {n} finite numbers, got {_shown(values)}") from e
     if len(out) != n:
@@ -63,7 +73,7 @@ def _coordinates(values: Sequence[float], what: str) -> Vector3:
 def finite_angle(value: float, what: str = "angle") -> float:
     """Return ``value`` (radians) as a float; :class:`InvalidInputError` unless finite."""
     try:
-        v = float(value)
+        v = _number(value)
     except (TypeError, ValueError, OverflowError) as e:
         raise InvalidInputError(f"{what} must be a finite number (rad), got {_shown(value)}") from e
     if not math.isfinite(v):

@@ -18,7 +18,7 @@ import weakref
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,6 +30,7 @@ from .plugins import PluginContext, ReasonerPlugin, check_plugins, default_plugi
 from .pose import Pose
 from .relations.context import RelationContext
 from .relations.rules import install_relation_rules
+from .typing import CostmapExtent
 
 if TYPE_CHECKING:
     from .costmaps import LocationCostmap
@@ -181,7 +182,7 @@ class SpatialReasoner:
         knowledge: Knowledge | None = None,
         *,
         seed: int | np.random.Generator | None = 0,
-        costmap_extent: Literal["world", "knowledge"] = "world",
+        costmap_extent: CostmapExtent = "world",
         sampler: SamplerPolicy = "auto",
         plugins: Iterable[ReasonerPlugin] | None = None,
     ) -> None:

@@ -25,6 +25,10 @@ Quaternion: TypeAlias = tuple[float, float, float, float]
 """A unit quaternion ``(x, y, z, w)``."""
 
 Vector3: TypeAlias = tuple[float, float, float]
+GeometryKind: TypeAlias = Literal["box", "cylinder", "sphere", "mesh"]
+"""Collision geometry kinds of a URDF link."""
+JointType: TypeAlias = Literal["fixed", "revolute", "continuous", "prismatic", "floating", "planar"]
+"""URDF joint types."""
 """A point or vector ``(x, y, z)``, m unless said otherwise."""
 
 Bounds: TypeAlias = tuple[float, float, float, float]
@@ -126,6 +130,15 @@ GraspKind: TypeAlias = Literal["top", "side"]
 """How the gripper holds an object (:mod:`spatial_designators.robot.grasps`)."""
 
 GRASP_KINDS: tuple[GraspKind, ...] = ("top", "side")
+
+JointKind: TypeAlias = Literal["revolute", "prismatic", "fixed", "other"]
+"""A robot joint's kind as the world's joint table records it."""
+
+ContactCategory: TypeAlias = Literal["object", "environment", "robot"]
+"""What the other body of a contact is."""
+
+CupType: TypeAlias = Literal["cup", "mug"]
+"""The drinking vessel of a table setting."""
 """The valid grasp kinds."""
 
 # --- costmap callables -------------------------------------------------------------------------

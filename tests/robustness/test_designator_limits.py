@@ -67,7 +67,7 @@ def test_refuse_empty_is_a_checked_switch():
     with pytest.raises(EmptyDescriptionError):
         resolver.location("()").reference()
     with pytest.raises(InvalidInputError, match="refuse_empty"):
-        Resolver(refuse_empty="yes")  # type: ignore[arg-type]
+        Resolver(refuse_empty="yes")
 
 
 # --- single-valued keys -------------------------------------------------------------------

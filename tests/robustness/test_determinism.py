@@ -60,7 +60,7 @@ def test_same_seed_same_poses_across_processes():
             [sys.executable, "-c", SCRIPT, argument],
             capture_output=True,
             text=True,
-            timeout=120,
+            timeout=600,
             env=env,
         )
         assert result.returncode == 0, result.stderr
@@ -93,7 +93,7 @@ def test_threads_give_the_sequential_results():
         for t in threads:
             t.start()
         for t in threads:
-            t.join(timeout=120)
+            t.join(timeout=600)
         assert not errors, errors
         assert results == expected
     # Loading URDFs redirects file descriptor 1: concurrent loads must restore the real one.

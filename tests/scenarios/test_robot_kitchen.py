@@ -137,7 +137,8 @@ def test_reach_a_point_position_only(world, reasoner):
         placement.arm, _angles(kin, placement), TORSO_UP, _base_pose(placement.base)
     )
     assert math.dist(reached.position, (0.5, -0.5, 0.9)) <= 1e-3
-    assert result.rejections.get("robot-location-on-floor") == 1  # the (pose P) grounding
+    # the target (pose P) is not offered as a base pose (it was, and was rejected, before)
+    assert "robot-location-on-floor" not in result.rejections
 
 
 def test_see_the_cup(world, reasoner):

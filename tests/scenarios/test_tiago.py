@@ -7,6 +7,7 @@ import json
 import pytest
 
 from spatial_designators import SpatialReasoner
+from spatial_designators.errors import InvalidInputError
 from spatial_designators.pose import Pose
 from spatial_designators.robot.kinematics import RobotKinematics
 from spatial_designators.robot.visibility import ViewTarget
@@ -60,6 +61,14 @@ def test_to_reach_gives_a_base_arm_and_joint_map_that_put_the_hand_at_the_grasp(
     centre = world.object(name).box_in_world.center.position
     assert abs(hand.x - centre[0]) < 0.15 and abs(hand.y - centre[1]) < 0.15
     assert hand.z > centre[2]  # above the object's centre (top) or at 0.6 of its height (side)
+    # the hand's approach axis (tool x, out of the hand): straight down for a top grasp,
+    # roughly horizontal for the cup's side grasp (own rotation of the quaternion's x column)
+    qx, qy, qz, qw = hand.orientation
+    approach_z = 2.0 * (qx * qz - qw * qy)
+    if name == "cup-1":
+        assert abs(approach_z) < 0.35, approach_z
+    else:
+        assert approach_z < -0.99, approach_z
 
 
 def test_to_see_aims_the_head_with_tiagos_tilt_sign(world):
@@ -79,7 +88,7 @@ def test_reachable_by_tiago_and_the_wrong_robot(world):
     placement = reasoner.resolve(d).solutions[0]
     assert placement.arm == "arm" and placement.joint_positions is not None
     assert set(placement.joint_positions) >= {"torso_lift_joint", "arm_7_joint"}
-    with pytest.raises(Exception, match="tiago"):
+    with pytest.raises(InvalidInputError, match="tiago"):
         reasoner.resolve("((right-of plate-1) (near plate-1) (for fork-2) (reachable-by pr2))")
 
 

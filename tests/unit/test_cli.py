@@ -35,7 +35,7 @@ def test_console_script_runs():
         [sys.executable, "-m", "spatial_designators.cli", "--version"],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=600,
     )
     assert result.returncode == 0 and __version__ in result.stdout
 

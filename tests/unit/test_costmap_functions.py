@@ -116,9 +116,9 @@ def test_axis_boundary(axis: str, predicate: str) -> None:
 def test_axis_boundary_rejects_unknown_options() -> None:
     """Only x / y and the four comparisons are accepted."""
     with pytest.raises(InvalidInputError):
-        AxisBoundaryCost("z", 0.0, "<")  # type: ignore[arg-type]
+        AxisBoundaryCost("z", 0.0, "<")
     with pytest.raises(InvalidInputError):
-        AxisBoundaryCost("x", 0.0, "==")  # type: ignore[arg-type]
+        AxisBoundaryCost("x", 0.0, "==")
 
 
 def test_oriented_box_respects_yaw() -> None:
@@ -286,7 +286,7 @@ def test_function_cost_validation() -> None:
     with pytest.raises(InvalidInputError):
         FunctionCost("f", math.nan, lambda x, y: x)
     with pytest.raises(InvalidInputError):
-        FunctionCost("f", 1.0, 3.0)  # type: ignore[arg-type]
+        FunctionCost("f", 1.0, 3.0)
     with pytest.raises(InvalidInputError):
         FunctionCost("f", 1.0, lambda x, y: x, bounds_xy_m=(1.0, 0.0, 0.0, 1.0))
     assert FunctionCost("f", 1.0, lambda x, y: x, (0, 0, 1, 2)).bounds() == (0.0, 0.0, 1.0, 2.0)

@@ -234,11 +234,11 @@ def test_with_type_adds_and_updates(kb):
 
 def test_knowledge_is_immutable(kb):
     with pytest.raises(dataclasses.FrozenInstanceError):
-        kb.settings = None  # type: ignore[misc]
+        kb.settings = None
     with pytest.raises(TypeError):
-        kb.types["plate"] = None  # type: ignore[index]
+        kb.types["plate"] = None
     with pytest.raises(dataclasses.FrozenInstanceError):
-        kb.object_type("plate").padding_m = 1.0  # type: ignore[misc]
+        kb.object_type("plate").padding_m = 1.0
     doc = kb.to_dict()
     doc["settings"]["far_width_factor"] = 99.0
     assert kb.settings.far_width_factor == 0.5

@@ -108,7 +108,7 @@ def test_library_errors_pass_through(rb):
 def test_register_checks_its_arguments(rb):
     """Only callables with non-empty names can be registered."""
     with pytest.raises(InvalidInputError):
-        rb.register("x", 3)  # type: ignore[arg-type]
+        rb.register("x", 3)
     with pytest.raises(InvalidInputError):
         rb.register("", abs)
 
@@ -328,7 +328,7 @@ def test_handler_errors(rb):
     with pytest.raises(HostCallError, match="None"):
         list(rb.query("(none)"))
     with pytest.raises(InvalidInputError):
-        rb.define("x", 42)  # type: ignore[arg-type]
+        rb.define("x", 42)
 
 
 def test_handler_sees_arguments_and_substitution(rb):

@@ -417,7 +417,7 @@ def test_solve_returns_substitutions(rb):
     assert [substitute(x, s) for s in sols] == [1, 2]
     assert all(s[Var("?l")] == (1, 2) for s in sols)
     with pytest.raises(InvalidInputError):
-        list(rb.solve("(true)", {}))  # type: ignore[arg-type]
+        list(rb.solve("(true)", {}))
 
 
 def test_first(rb):

@@ -210,4 +210,4 @@ def test_huge_integer_is_a_syntax_error():
 def test_non_text_input():
     """Reading a non-str is an SExpressionSyntaxError too (it is an InvalidInputError)."""
     with pytest.raises(SExpressionSyntaxError):
-        read(b"(a)")  # type: ignore[arg-type]
+        read(b"(a)")

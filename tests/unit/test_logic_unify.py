@@ -41,9 +41,9 @@ def test_symbols_compare_by_name_and_never_equal_strings():
 def test_symbols_and_vars_are_immutable():
     """Symbols and variables cannot be changed after creation."""
     with pytest.raises(AttributeError):
-        Symbol("a").name = "b"  # type: ignore[misc]
+        Symbol("a").name = "b"
     with pytest.raises(AttributeError):
-        Var("?a").name = "?b"  # type: ignore[misc]
+        Var("?a").name = "?b"
 
 
 def test_var_names_are_checked():
@@ -112,7 +112,7 @@ def test_many_bindings_stay_consistent():
 def test_substitution_rejects_non_variable_keys():
     """Only variables can be keys."""
     with pytest.raises(InvalidInputError):
-        Substitution({"?x": 1})  # type: ignore[dict-item]
+        Substitution({"?x": 1})
 
 
 def test_walk_follows_chains_and_detects_cycles():

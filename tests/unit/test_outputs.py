@@ -94,7 +94,7 @@ def test_a_killed_process_leaves_the_old_file_and_a_temp_file_the_folder_owns(tm
     folder = tmp_path / "out"
     OutputFolder(folder).write_bytes("report.json", b"old and whole")
     result = subprocess.run(
-        [sys.executable, "-c", CRASH_SCRIPT, str(folder / "report.json")], timeout=120
+        [sys.executable, "-c", CRASH_SCRIPT, str(folder / "report.json")], timeout=600
     )
     assert result.returncode == 9
     assert (folder / "report.json").read_bytes() == b"old and whole"

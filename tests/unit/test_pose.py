@@ -83,3 +83,10 @@ def test_normalize_angle():
     assert normalize_angle(3 * math.pi) == pytest.approx(math.pi)
     assert normalize_angle(-math.pi) == pytest.approx(math.pi)
     assert normalize_angle(0.25) == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize("position", [("1", 0, 0), (True, 0, 0), "123", (0, b"1", 0)])
+def test_text_and_booleans_are_not_coordinates(position):
+    """``Pose(("1", 0, 0))`` and ``Pose((True, 0, 0))`` used to become 1.0 silently."""
+    with pytest.raises(InvalidInputError):
+        Pose(position)

@@ -29,11 +29,11 @@ def world():
 
 def test_bad_constructor_arguments(world):
     with pytest.raises(InvalidInputError, match="World"):
-        SpatialReasoner(None)  # type: ignore[arg-type]
+        SpatialReasoner(None)
     with pytest.raises(InvalidInputError, match="Knowledge"):
-        SpatialReasoner(world, knowledge=3)  # type: ignore[arg-type]
+        SpatialReasoner(world, knowledge=3)
     with pytest.raises(InvalidInputError, match="costmap_extent"):
-        SpatialReasoner(world, costmap_extent="room")  # type: ignore[arg-type]
+        SpatialReasoner(world, costmap_extent="room")
 
 
 def test_n_is_bounded_and_solutions_are_distinct(world):

@@ -148,7 +148,7 @@ def test_results_are_frozen_read_only_and_reproducible(kin, ik):
     with pytest.raises(ValueError):
         a.joint_positions[0] = 1.0
     with pytest.raises(dataclasses.FrozenInstanceError):
-        a.success = False  # type: ignore[misc]
+        a.success = False
 
 
 def test_unreachable_within_bound_fails_with_a_reason(ik, kin):
@@ -176,7 +176,7 @@ def test_nan_target_pose_and_bad_arguments_raise(ik):
     with pytest.raises(InvalidInputError):
         ik.solve("right", Pose((math.nan, 0.0, 0.5)))
     with pytest.raises(InvalidInputError):
-        ik.solve("right", (0.5, 0.0, 0.5))  # type: ignore[arg-type]
+        ik.solve("right", (0.5, 0.0, 0.5))
     with pytest.raises(InvalidInputError):
         ik.solve_position("right", (0.5, 0.0, 0.5), initial=np.zeros(3))
     with pytest.raises(InvalidInputError):

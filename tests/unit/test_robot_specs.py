@@ -70,7 +70,7 @@ def test_register_robot_refuses_duplicates_and_bad_specs():
     with pytest.raises(InvalidInputError, match="already registered"):
         register_robot(pr2)
     with pytest.raises(InvalidInputError, match="RobotSpec"):
-        register_robot("pr2")  # type: ignore[arg-type]
+        register_robot("pr2")
     copy = dataclasses.replace(pr2, type_name="pr2-copy")
     register_robot(copy)
     assert robot_spec("pr2-copy") is copy and "pr2-copy" in robot_types()

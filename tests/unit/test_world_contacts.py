@@ -84,7 +84,7 @@ def test_query_at_a_pose_leaves_the_world_exactly_as_before(world):
     assert _state(world) == before
     assert world.contacts("plate-1").is_free  # the broadphase is back as well
     with pytest.raises(InvalidInputError):
-        world.contacts("plate-1", (0.0, 0.0, 0.0))  # type: ignore[arg-type]
+        world.contacts("plate-1", (0.0, 0.0, 0.0))
 
 
 def test_robot_collisions_report_environment_and_objects(world):

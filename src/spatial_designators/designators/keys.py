@@ -103,6 +103,23 @@ def distinct_values(values: Iterable[Any]) -> tuple[Any, ...]:
     return tuple(out)
 
 
+class ConflictingKeysError(InvalidInputError):
+    """A designator combines keys that no rule can honour together (one would be ignored).
+
+    Attributes:
+        keys: The offending keys, as given (one of each group).
+        reason: Why they cannot be combined.
+        description: The designator's description as text.
+    """
+
+    def __init__(self, keys: tuple[str, ...], reason: str, description: str) -> None:
+        self.keys = keys
+        self.reason = reason
+        self.description = description
+        listed = " and ".join(f"'{k}'" for k in keys)
+        super().__init__(f"designator {description} combines {listed}: {reason}")
+
+
 class KeyTable:
     """Known and single-valued property keys per designator kind, and the check using them.
 
@@ -113,6 +130,9 @@ class KeyTable:
     def __init__(self, kinds: Iterable[str]) -> None:
         self._known: dict[str, set[str]] = {kind: set() for kind in kinds}
         self._single: dict[str, set[str]] = {kind: set() for kind in self._known}
+        self._exclusive: dict[str, list[tuple[frozenset[str], frozenset[str], str]]] = {
+            kind: [] for kind in self._known
+        }
         for kind, keys in SINGLE_VALUED_KEYS.items():
             if kind in self._single:
                 self._single[kind].update(keys)
@@ -131,6 +151,17 @@ class KeyTable:
         self._known[self._kind(kind)].update(keys)
         if single_valued:
             self._single[kind].update(keys)
+
+    def declare_exclusive(
+        self, kind: str, first: Iterable[str], second: Iterable[str], reason: str
+    ) -> None:
+        """Refuse designators of ``kind`` that use a key of ``first`` and one of ``second``.
+
+        For combinations no rule honours together, so that neither is silently dropped
+        (e.g. a fixed ``(pose P)`` with a relation that would sample elsewhere).
+        """
+        group = (frozenset(first), frozenset(second), str(reason))
+        self._exclusive[self._kind(kind)].append(group)
 
     def known(self, kind: str) -> frozenset[str]:
         """The keys declared for ``kind`` (none for an unknown kind)."""
@@ -157,6 +188,16 @@ class KeyTable:
                 raise UnknownNameError(f"{designator.kind} designator key", key, known)
         for d in _with_nested(designator):
             self.check_values(d)
+            self.check_combinations(d)
+
+    def check_combinations(self, designator: Designator) -> None:
+        """Raise :class:`ConflictingKeysError` for keys declared exclusive of each other."""
+        keys = designator.property_keys()
+        for first, second, reason in self._exclusive.get(designator.kind, ()):
+            a = next((k for k in keys if k in first), None)
+            b = next((k for k in keys if k in second), None)
+            if a is not None and b is not None:
+                raise ConflictingKeysError((a, b), reason, designator.description_text())
 
     def check_values(self, designator: Designator) -> None:
         """Raise :class:`ConflictingValuesError` for a single-valued key with two values."""

@@ -219,6 +219,17 @@ class Resolver:
         """
         self._keys.declare(kind, keys, single_valued=single_valued)
 
+    def register_exclusive_keys(
+        self, kind: DesignatorKind, first: Iterable[str], second: Iterable[str], reason: str
+    ) -> None:
+        """Refuse designators of ``kind`` using a key of ``first`` together with one of ``second``.
+
+        Raises :class:`~.keys.ConflictingKeysError` (an ``InvalidInputError``) naming both keys
+        and ``reason`` when such a designator is resolved: for combinations no rule honours
+        together, which would otherwise drop one of them without a word.
+        """
+        self._keys.declare_exclusive(kind, first, second, reason)
+
     def known_keys(self, kind: DesignatorKind = "location") -> frozenset[str]:
         """The property keys designators of ``kind`` may use."""
         return self._keys.known(kind)

@@ -4,13 +4,14 @@ Installed into every :class:`~spatial_designators.designators.Resolver`'s rule b
 
 * ``(desig-prop ?d (?key ?value))``: enumerates the properties of designator ``?d``;
 * ``(loc-desig? ?d)``, ``(obj-desig? ?d)``, ``(action-desig? ?d)``, ``(desig-equal ?a ?b)``;
-* ``(location-grounding ?d ?pose)`` clauses for ``(pose P)`` and ``(of OBJ)``, where ``P`` is
+* ``(location-grounding ?d ?pose)`` clauses for ``(pose P)`` (unless a ``(to GOAL)`` makes ``P``
+  a robot's target) and ``(of OBJ)``, where ``P`` is
   ``(x y z)`` or ``((x y z) (qx qy qz qw))`` and ``OBJ`` is an object designator with an
   ``(at LOC)`` property (``LOC`` a location designator or a pose term);
 * the generators ``location-grounding`` (priority 10, also ``object-grounding`` and
   ``action-grounding`` for the other kinds) and the validator ``location-grounding`` (priority
   10) that accepts a candidate equal to a grounding (within 2.5 cm and 5 degrees) and
-  maybe-rejects others.
+  rejects others: a given pose is honoured, the relations only validate it.
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ ACTION_KEYS = ("type", "to", "obj", "object", "location", "arm", "target")
 _GROUNDING_RULES = """
 (<- (location-grounding ?d ?pose)
     (desig-prop ?d (pose ?p))
+    (not (desig-prop ?d (to ?_)))
     (py-fun pose-from-term ?p ?pose))
 (<- (location-grounding ?d ?pose)
     (desig-prop ?d (of ?obj))
@@ -145,6 +147,13 @@ def _grounding_generator(rb: RuleBase, predicate: str) -> Callable[[Designator],
     """The generator of the solutions of ``(PREDICATE designator ?solution)``."""
 
     def generate(designator: Designator) -> Iterator[Any]:
+        if designator.kind == "location":
+            for value in designator.get_all("location"):
+                if not (isinstance(value, Designator) and value.kind == "location"):
+                    raise InvalidInputError(
+                        f"(location L) needs a location designator, got {value!r:.80} in "
+                        f"{designator.description_text()}"
+                    )
         return grounding_solutions(rb, predicate, designator)
 
     return generate
@@ -183,6 +192,8 @@ def install_designator_rules(resolver: Resolver) -> None:
                 and g.angle_to(candidate) < POSE_EQUAL_ANGLE_RAD
             ):
                 return Verdict.ACCEPT
-        return Verdict.MAYBE_REJECT
+        # a given pose is honoured: other generators' candidates (a relation's costmap) do not
+        # replace it; the relations then only validate the given pose
+        return Verdict.REJECT
 
     resolver.register_validator("location-grounding", grounding_validator, priority=10)

@@ -20,8 +20,8 @@ from .unify import substitute
 DEFAULT_MAX_DEPTH = 100_000
 """Default proof depth limit (clause bodies nested in calls); a 10,000-step recursion fits."""
 
-DEFAULT_MAX_STEPS = 10_000_000
-"""Default inference budget of one query (goals taken, over all its solutions): tens of
+DEFAULT_MAX_STEPS = 1_000_000
+"""Default inference budget of one query (goals taken, over all its solutions): a few
 seconds of solving; resolving a whole table setting takes a few thousand per query."""
 
 DEFAULT_MAX_LIST_LENGTH = 1_000_000

@@ -32,6 +32,8 @@ if TYPE_CHECKING:
 
 RELATION_KEYS = ("left-of", "right-of", "in-front-of", "behind", "near", "far-from")
 PRIORITY_KEYS = frozenset(rules_directional.DIRECTIONS)
+#: Keys that make the location a costmap sample.
+PLACEMENT_KEYS = (*RELATION_KEYS, "on", "side", "context", "object-count")
 
 
 def choose_sampler(designator: Designator) -> SamplerName:

@@ -64,6 +64,7 @@ from .put_down import PutDownCheck
 from .targets import NoRobotError as NoRobotError
 from .targets import (
     RobotTarget,
+    declare_robot_keys,
     designator_arms,
     parse_target,
     reach_target_function,
@@ -143,7 +144,7 @@ class RobotReasoning:
         rb = resolver.rule_base
         rb.register("robot-base-costmap", self.designator_costmap)
         rb.add(RULES, module=MODULE)
-        resolver.register_keys("location", ROBOT_KEYS)
+        declare_robot_keys(resolver, ROBOT_KEYS)
         resolver.register_generator("robot-input-check", self.check_inputs, priority=0)
         add = resolver.register_validator
         add("robot-location-on-floor", self.validate_on_floor, priority=1)

@@ -26,6 +26,7 @@ from .reachability import ToolTarget
 from .typing import GOALS, Goal
 
 if TYPE_CHECKING:
+    from ..designators import Resolver
     from ..relations.context import PlacedInfo
     from ..world import OrientedBox, World
     from .reachability import ReachChecker, TargetFunction
@@ -236,3 +237,22 @@ def reachability_robot(
     if value != robot.name:
         raise UnknownNameError("robot (reachable-by ...)", value, (robot.name, NO_ROBOT))
     return robot.name
+
+
+def declare_robot_keys(resolver: Resolver, keys: tuple[str, ...]) -> None:
+    """Declare the robot keys, and refuse ``(to GOAL)`` combined with a placement relation.
+
+    A base pose is sampled around its target (reach / see rings); a relation or an ``(on S)``
+    could only be dropped or make the product vanish, so the combination is a typed error
+    (:class:`~spatial_designators.designators.keys.ConflictingKeysError`) naming both keys.
+    """
+    from ..relations.rules import PLACEMENT_KEYS
+
+    resolver.register_keys("location", keys)
+    resolver.register_exclusive_keys(
+        "location",
+        ("to",),
+        PLACEMENT_KEYS,
+        "a robot base pose is sampled around its target (reach / see rings), not from "
+        "relations or a surface; resolve the placement and the base pose separately",
+    )

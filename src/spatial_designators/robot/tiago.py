@@ -10,8 +10,10 @@ Tool frame ``hand_grasping_frame``: the Hey5's grasp point on the palm at the fi
 of the hand along the wrist-roll axis (as the PR2's tool frame), the thumb closing along -z
 against the fingers. The grasp poses of :mod:`.grasps` (written for fingers closing along tool
 y) are turned by Rx(-pi/2) so that the thumb-finger axis lies along the closing direction. The
-open fingertips and the ``hand_safety_box`` reach 0.07 m past the frame along x, so a top grasp
-keeps the frame 0.08 m above the object's bottom. Park: PAL's ``play_motion`` "home" posture.
+open fingertips reach about 0.1 m past the frame along x, so a top grasp keeps the frame 0.12 m
+above the object's bottom (0.08 m put them 16 mm into the table); ``hand_safety_box``, PAL's
+virtual envelope, is no collision link for the reach checks. Park: PAL's ``play_motion``
+"home" posture.
 """
 
 from __future__ import annotations
@@ -57,10 +59,8 @@ TIAGO = RobotSpec(
     base_radius_m=0.32,  # the parked arm's hand box; the base disc is 0.2505 m
     obstacle_top_m=1.5,  # 1.46 m with the torso up
     ik_max_restarts=20,  # all 7 joints limited: 10 restarts solve 0.98 of reachable targets
-    base_padding_m=0.34,
-    ignored_links=(
-        "hand_safety_box",
-    ),  # PAL's safety envelope 7 cm past the fingers  # the parked footprint's 0.32 m and 2 cm
+    base_padding_m=0.34,  # the parked footprint's 0.32 m radius and 2 cm
+    ignored_links=("hand_safety_box",),  # PAL's virtual safety envelope past the fingers
     initial_joint_positions={
         "torso_lift_joint": TIAGO_START_TORSO_M,
         **dict(zip((f"arm_{i}_joint" for i in range(1, 8)), TIAGO_PARK, strict=True)),

@@ -1,16 +1,12 @@
-"""Type aliases and option sets of the robot designators (no heavy imports)."""
+"""Type aliases and option sets of the robot designators (re-exported from the one typing module).
+
+They live in :mod:`spatial_designators.typing`; this module keeps the old import path working.
+"""
 
 from __future__ import annotations
 
-from typing import Literal, TypeAlias
-
-BaseXYYaw: TypeAlias = tuple[float, float, float]
-"""A robot base pose on the floor: ``(x, y, yaw)`` in m, m, rad (world frame)."""
-
-Goal: TypeAlias = Literal["reach", "see"]
-"""What a robot location designator's ``(to GOAL)`` asks for."""
-GOALS: tuple[Goal, ...] = ("reach", "see")
-
-GraspKind: TypeAlias = Literal["top", "side"]
-"""How the gripper holds an object (:mod:`spatial_designators.robot.grasps`)."""
-GRASP_KINDS: tuple[GraspKind, ...] = ("top", "side")
+from ..typing import GOALS as GOALS
+from ..typing import GRASP_KINDS as GRASP_KINDS
+from ..typing import BaseXYYaw as BaseXYYaw
+from ..typing import Goal as Goal
+from ..typing import GraspKind as GraspKind

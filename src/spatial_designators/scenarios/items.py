@@ -8,9 +8,9 @@ settings (plate, cup or mug, fork, knife) with the thesis's put-down designators
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 from ..errors import InvalidInputError
+from ..typing import CupType
 from ..typing import SamplerPolicy as SamplerChoice
 
 TABLE = "kitchen_island_surface"
@@ -39,7 +39,7 @@ class TableSettingConfig:
     clutter: int = 0
     table: str = TABLE
     counter: str = COUNTER
-    cup_type: Literal["cup", "mug"] = "cup"
+    cup_type: CupType = "cup"
     stop_on_failure: bool = False
     stability_duration_s: float = 0.1
 

@@ -22,11 +22,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import pybullet
 
-ContactCategory = Literal["object", "environment", "robot"]
+from ..typing import ContactCategory as ContactCategory
+
 CATEGORIES: tuple[ContactCategory, ...] = ("object", "environment", "robot")
 
 ContactPoint = tuple[Any, ...]

@@ -13,13 +13,14 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pybullet
 
 from ..errors import InvalidInputError, ModelLoadError, UnknownNameError
 from ..pose import Pose
+from ..typing import JointKind as JointKind
 from .bodies import BaseFrame, link_names
 from .geometry import transform_points
 from .semantic_map import geometry_points
@@ -30,7 +31,6 @@ if TYPE_CHECKING:
 
 MAX_PYBULLET_JOINTS = 127  # pybullet 3.2.7's getLinkState fails on bodies with 128 or more
 
-JointKind = Literal["revolute", "prismatic", "fixed", "other"]
 _KINDS: dict[int, JointKind] = {
     pybullet.JOINT_REVOLUTE: "revolute",
     pybullet.JOINT_PRISMATIC: "prismatic",
