@@ -4,10 +4,12 @@
 the surface on that side of its centre line, in the surface's own frame (x towards its back, y
 towards its left).
 
-Also the support of every relation: ``(left-of plate-1)`` and friends add the footprint and the
-height of the surface ``plate-1`` stands on (the same function by name, so an explicit
-``(on ...)`` of that surface is not counted twice); a reference on the floor gives the floor's
-height, unless an ``(on SURFACE)`` says where the object goes. The rectangle keeps the placed
+Also the support of every relation: without an ``(on SURFACE)``, ``(left-of plate-1)`` and
+friends add the footprint and the height of the surface ``plate-1`` stands on, and a reference
+on the floor gives the floor's height. An explicit ``(on SURFACE)`` is the support of every
+relation of the designator: the reference's own surface is then not required (left of a plate
+on table A, on a touching table B, lies on B; the directional relations still take the viewer
+from the edge of the reference's own surface). The rectangle keeps the placed
 object's true footprint on the surface (:mod:`.footprint`: the disc of a round object, the
 oriented outline of any other at the yaws the designator tries); the height puts the object's
 lowest point on the surface top (its frame z from its geometry).
@@ -51,6 +53,7 @@ RULES = """
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (?relation ?ref))
     (relation-key ?relation)
+    (not (desig-prop ?d (on ?_)))
     (reference-support ?ref ?surface)
     (costmap ?cm)
     (costmap-add-function ?_ (surface-footprint ?surface ?d) ?cm)
