@@ -12,7 +12,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 import weakref
 from collections.abc import Iterable, Mapping
@@ -257,43 +256,16 @@ class SpatialReasoner:
         return dict(self._notes.get(designator.first(), {}).get(pose, {}))
 
     def _world_extent(self, resolution_m: float) -> tuple[tuple[float, float], tuple[float, float]]:
-        """The costmap size and origin (m): the floor plan plus 0.1 m, and floor for a robot.
+        """The costmap size and origin (m): :func:`.world.extent.costmap_frame_m` of the world.
 
-        On every side the map leaves open (no wall along it), the extent reaches the robot's
-        floor margin (:meth:`_floor_margin_m`) beyond the furniture
-        (:func:`.world.extent.floor_extent_xy`), so a map without walls (a lone desk) still
-        has floor to stand on; a walled map (the built-in kitchen) keeps its extent.
+        The floor plan plus 0.1 m, and on every side no wall closes, floor for a robot beside
+        the furniture (reach ring plus base clearance), so a lone desk has base poses.
         """
-        from .world.extent import floor_extent_xy
+        from .world.extent import costmap_frame_m
 
-        xmin, ymin, xmax, ymax = floor_extent_xy(
-            self.world, floor_margin_m=self._floor_margin_m(), margin_m=0.1
-        )
-        ox = math.floor(xmin / resolution_m) * resolution_m
-        oy = math.floor(ymin / resolution_m) * resolution_m
-        width = math.ceil((xmax - ox) / resolution_m) * resolution_m
-        height = math.ceil((ymax - oy) / resolution_m) * resolution_m
-        return (width, height), (ox, oy)
-
-    def _floor_margin_m(self) -> float:
-        """How far the costmap reaches beyond the furniture, m.
-
-        The reach ring's outer radius (``in_reach_distance_m``, 1.0 m) plus the base's
-        clearance: the larger of the knowledge base's paddings (``manipulation_padding_m``,
-        ``costmap_padding_m``) and the circumradius of the world robot's base footprint
-        (0.472 m for the PR2: 1.47 m in all). A base standing beside furniture to reach anything
-        on it then lies, body included, inside the costmap. A world without a robot gets the
-        paddings only: a robot may be added after the reasoner is made, and the extent is
-        fixed then. Only the world's generic robot body is read (no robot package).
-        """
         s = self.knowledge.settings
-        clearance_m = max(s.manipulation_padding_m, s.costmap_padding_m)
-        model = self.world.robot
-        if model is not None:
-            xmin, ymin, xmax, ymax = model.footprint_xy_in_base
-            radius_m = max(math.hypot(x, y) for x in (xmin, xmax) for y in (ymin, ymax))
-            clearance_m = max(clearance_m, radius_m)
-        return float(s.in_reach_distance_m + clearance_m)
+        padding_m = max(s.manipulation_padding_m, s.costmap_padding_m)
+        return costmap_frame_m(self.world, resolution_m, s.in_reach_distance_m, padding_m)
 
     def _as_designator(
         self, description: DescriptionLike | LocationDesignator

@@ -117,3 +117,39 @@ def floor_extent_xy(
     if not wall_ymax:
         ymax = max(ymax, float(fhi[1]) + floor_margin_m)
     return xmin, ymin, xmax, ymax
+
+
+def floor_margin_m(world: World, reach_m: float, padding_m: float) -> float:
+    """How far the costmap reaches beyond the furniture on open sides, m.
+
+    ``reach_m`` (the reach ring's outer radius, 1.0 m) plus the base's clearance: the larger
+    of ``padding_m`` (the knowledge base's paddings) and the circumradius of the world robot's
+    base footprint (0.472 m for the PR2: 1.47 m in all). A base standing beside furniture to
+    reach anything on it then lies, body included, inside the costmap. A world without a robot
+    gets ``padding_m`` only (a robot may be added after the reasoner fixed the extent).
+    """
+    clearance_m = padding_m
+    model = world.robot
+    if model is not None:
+        xmin, ymin, xmax, ymax = model.footprint_xy_in_base
+        radius_m = max(math.hypot(x, y) for x in (xmin, xmax) for y in (ymin, ymax))
+        clearance_m = max(clearance_m, radius_m)
+    return float(reach_m + clearance_m)
+
+
+def costmap_frame_m(
+    world: World, resolution_m: float, reach_m: float, padding_m: float
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The costmap ``(width, height)`` and ``origin`` (m) on the grid of ``resolution_m``.
+
+    :func:`floor_extent_xy` with :func:`floor_margin_m`, the origin floored and the size
+    ceiled to whole cells.
+    """
+    xmin, ymin, xmax, ymax = floor_extent_xy(
+        world, floor_margin_m=floor_margin_m(world, reach_m, padding_m), margin_m=0.1
+    )
+    ox = math.floor(xmin / resolution_m) * resolution_m
+    oy = math.floor(ymin / resolution_m) * resolution_m
+    width = math.ceil((xmax - ox) / resolution_m) * resolution_m
+    height = math.ceil((ymax - oy) / resolution_m) * resolution_m
+    return (width, height), (ox, oy)
