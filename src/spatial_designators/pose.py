@@ -70,15 +70,30 @@ def _coordinates(values: Sequence[float], what: str) -> Vector3:
     return (out[0], out[1], out[2])
 
 
-def finite_angle(value: float, what: str = "angle") -> float:
-    """Return ``value`` (radians) as a float; :class:`InvalidInputError` unless finite."""
+def finite_number(value: object, what: str, unit: str = "") -> float:
+    """Return ``value`` (anything a caller passed) as a finite float.
+
+    Text and booleans are not numbers. ``unit`` (e.g. ``"rad"``) is named in the messages.
+
+    Raises:
+        InvalidInputError: not a number (also too large for a float), NaN or infinite; the
+            message names ``what``.
+    """
+    suffix = f" ({unit})" if unit else ""
     try:
         v = _number(value)
     except (TypeError, ValueError, OverflowError) as e:
-        raise InvalidInputError(f"{what} must be a finite number (rad), got {_shown(value)}") from e
+        raise InvalidInputError(
+            f"{what} must be a finite number{suffix}, got {_shown(value)}"
+        ) from e
     if not math.isfinite(v):
-        raise InvalidInputError(f"{what} must be finite (rad), got {_shown(value)}")
+        raise InvalidInputError(f"{what} must be finite{suffix}, got {_shown(value)}")
     return v
+
+
+def finite_angle(value: float, what: str = "angle") -> float:
+    """Return ``value`` (radians) as a float; :class:`InvalidInputError` unless finite."""
+    return finite_number(value, what, "rad")
 
 
 def _unit(values: tuple[float, ...], what: str, kind: str) -> tuple[float, ...]:

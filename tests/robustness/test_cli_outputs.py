@@ -16,7 +16,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -145,12 +144,20 @@ def test_ctrl_c_during_table_setting_leaves_a_consistent_folder(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
+    early: list[str] = []
     try:
-        while len(costmap_pictures(out)) < 3 and child.poll() is None:
-            time.sleep(0.01)  # polling the folder; nothing here asserts elapsed time
+        # each "[ k/16]" progress line comes after that object's stage picture was written:
+        # read them (no polling, no sleeps) until three objects are done, then interrupt
+        assert child.stderr is not None
+        for line in child.stderr:
+            early.append(line)
+            if sum(1 for n in early if n.startswith("[")) >= 3:
+                break
         assert child.poll() is None, "the run ended before it could be interrupted"
+        assert len(costmap_pictures(out)) >= 3
         child.send_signal(signal.SIGINT)
-        stdout, stderr = child.communicate(timeout=300)
+        stdout, rest = child.communicate(timeout=300)
+        stderr = "".join(early) + rest
     finally:
         if child.poll() is None:
             child.kill()

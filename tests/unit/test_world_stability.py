@@ -41,7 +41,9 @@ def test_resting_objects_are_stable_and_falling_ones_not(world):
     assert set(moved) == {"plate-1", "plate-2", "cup-1"}
     assert max(moved.values()) < 1e-3
     world.add_object("cup-2", "cup", (-1.0, 2.5, 1.4))  # half a metre above the island
-    assert world.settle(["cup-2"], duration_s=0.2)["cup-2"] > 0.1
+    # 0.2 s of *simulated* time (pybullet steps, not the wall clock): it falls over 0.1 m
+    fallen_m = world.settle(["cup-2"], duration_s=0.2)["cup-2"]
+    assert fallen_m > 0.1
     world.remove_object("cup-2")
     assert state(world) == before  # the simulation is undone
 

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
 from ..logic import MAX_DEPTH, read, to_python, to_term, to_text
+from ..logic.reader import nested_text
 
 if TYPE_CHECKING:
     from .designator import Designator
@@ -139,25 +140,7 @@ def format_value(value: PropertyValue) -> str:
 
     Iterative over lists: any nesting depth prints.
     """
-    if not isinstance(value, tuple):
-        return _format_leaf(value)
-    parts: list[str] = ["("]
-    stack: list[tuple[tuple, int]] = [(value, 0)]
-    while stack:
-        items, i = stack.pop()
-        if i == len(items):
-            parts.append(")")
-            continue
-        if i:
-            parts.append(" ")
-        stack.append((items, i + 1))
-        x = items[i]
-        if isinstance(x, tuple):
-            parts.append("(")
-            stack.append((x, 0))
-        else:
-            parts.append(_format_leaf(x))
-    return "".join(parts)
+    return nested_text(value, _format_leaf)
 
 
 def _format_leaf(value: PropertyValue) -> str:

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
+from typing import Any
 
 from ..errors import SExpressionSyntaxError
 from .terms import FreshVar, Symbol, Term, Var
@@ -211,11 +213,15 @@ def to_text(term: Term) -> str:
     ``#<repr>``, fresh variables as ``?x_12`` and NaN as ``nan``: those do not read back as
     the same term. Iterative: any nesting depth prints.
     """
-    if type(term) is not tuple:
-        return _atom_text(term)
-    parts: list[str] = []
-    stack: list[tuple[tuple, int]] = [(term, 0)]
-    parts.append("(")
+    return nested_text(term, _atom_text)
+
+
+def nested_text(value: Any, leaf: Callable[[Any], str]) -> str:
+    """Print nested tuples as ``(a (b c))``, every non-tuple by ``leaf``; iterative (any depth)."""
+    if type(value) is not tuple:
+        return leaf(value)
+    parts: list[str] = ["("]
+    stack: list[tuple[tuple[Any, ...], int]] = [(value, 0)]
     while stack:
         items, i = stack.pop()
         if i == len(items):
@@ -229,5 +235,5 @@ def to_text(term: Term) -> str:
             parts.append("(")
             stack.append((x, 0))
         else:
-            parts.append(_atom_text(x))
+            parts.append(leaf(x))
     return "".join(parts)

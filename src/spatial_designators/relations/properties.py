@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from ..designators import keys
 from ..designators.keys import ConflictingValuesError as ConflictingValuesError
 
 if TYPE_CHECKING:
@@ -20,18 +21,7 @@ if TYPE_CHECKING:
 
 def distinct_values(designator: Designator, key: str) -> tuple[Any, ...]:
     """The distinct values of ``key`` in the designator, in description order."""
-    out: list[Any] = []
-    for value in designator.get_all(key):
-        if not any(value is v or _equal(value, v) for v in out):
-            out.append(value)
-    return tuple(out)
-
-
-def _equal(a: Any, b: Any) -> bool:
-    try:
-        return bool(a == b)
-    except Exception:  # an exotic value without a usable ==: count it as different
-        return False
+    return keys.distinct_values(designator.get_all(key))
 
 
 def single(designator: Designator, key: str, default: Any = None) -> Any:

@@ -18,17 +18,6 @@ import pinocchio as pin
 
 from ..errors import KinematicsError
 
-ARM_JOINT_SUFFIXES: tuple[str, ...] = (
-    "shoulder_pan_joint",
-    "shoulder_lift_joint",
-    "upper_arm_roll_joint",
-    "elbow_flex_joint",
-    "forearm_roll_joint",
-    "wrist_flex_joint",
-    "wrist_roll_joint",
-)
-"""The PR2's seven arm joints from the shoulder outwards, without the ``l_`` / ``r_`` prefix."""
-
 TORSO_JOINT = "torso_lift_joint"
 
 
@@ -95,11 +84,11 @@ class ArmChain:
             full_model: The robot's full fixed-base model.
             arm: The arm's name.
             joints: The seven arm joint names, shoulder outwards; a string is a PR2 prefix
-                (``"l_"`` / ``"r_"``) put before :data:`ARM_JOINT_SUFFIXES`.
+                (``"l_"`` / ``"r_"``) put before :data:`.pr2.PR2_ARM_JOINT_SUFFIXES`.
             tool_frame: The frame IK targets, rigidly attached to the last arm joint.
             torso_joint: The prismatic torso lift joint kept in the chain.
         """
-        names = tuple(joints + s for s in ARM_JOINT_SUFFIXES) if isinstance(joints, str) else joints
+        names = _pr2_arm(joints) if isinstance(joints, str) else joints
         if len(names) != 7:
             raise KinematicsError(f"arm '{arm}' needs 7 joints, got {len(names)}: {names}")
         for name in (torso_joint, *names):
@@ -176,3 +165,10 @@ class ArmChain:
         """Return a copy of the tool frame's placement in the base frame for a reduced ``q``."""
         pin.forwardKinematics(self.model, self.data, q)
         return pin.updateFramePlacement(self.model, self.data, self.tool_frame_id).copy()
+
+
+def _pr2_arm(prefix: str) -> tuple[str, ...]:
+    """The PR2 arm joints with ``prefix`` (``"l_"`` / ``"r_"``): the old string form."""
+    from .pr2 import PR2_ARM_JOINT_SUFFIXES
+
+    return tuple(prefix + s for s in PR2_ARM_JOINT_SUFFIXES)

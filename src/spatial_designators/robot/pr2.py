@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from .specs import ArmDescription, GraspDescription, HeadDescription, ModelFiles, RobotSpec
 
-_SUFFIXES = (
+PR2_ARM_JOINT_SUFFIXES: tuple[str, ...] = (
     "shoulder_pan_joint",
     "shoulder_lift_joint",
     "upper_arm_roll_joint",
@@ -19,6 +19,7 @@ _SUFFIXES = (
     "wrist_flex_joint",
     "wrist_roll_joint",
 )
+"""The PR2's seven arm joints from the shoulder outwards, without the ``l_`` / ``r_`` prefix."""
 
 PR2_LEFT_PARK = (0.06024, 1.248526, 1.789070, -1.683386, -1.7343417, -0.0962141, -0.0864407)
 """The left arm's tucked joint angles, shoulder outwards, rad (``pr2_tuck_arms``)."""
@@ -30,10 +31,16 @@ PR2 = RobotSpec(
     model=ModelFiles(urdf_suffix="pr2_description/urdf/pr2.urdf"),
     arms=(
         ArmDescription(
-            "left", tuple("l_" + s for s in _SUFFIXES), "l_gripper_tool_frame", PR2_LEFT_PARK
+            "left",
+            tuple("l_" + s for s in PR2_ARM_JOINT_SUFFIXES),
+            "l_gripper_tool_frame",
+            PR2_LEFT_PARK,
         ),
         ArmDescription(
-            "right", tuple("r_" + s for s in _SUFFIXES), "r_gripper_tool_frame", PR2_RIGHT_PARK
+            "right",
+            tuple("r_" + s for s in PR2_ARM_JOINT_SUFFIXES),
+            "r_gripper_tool_frame",
+            PR2_RIGHT_PARK,
         ),
     ),
     torso_joint="torso_lift_joint",

@@ -2,26 +2,7 @@
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
 from ..errors import InvalidInputError
-
-
-def finite(value: Any, what: str) -> float:
-    """Return ``value`` (anything a caller passed) as a finite float.
-
-    Raises:
-        InvalidInputError: not a number (also too large for a float), NaN or infinite; the
-            message names ``what``.
-    """
-    try:
-        v = float(value)
-    except (TypeError, ValueError, OverflowError) as e:
-        raise InvalidInputError(f"{what} must be a number, got {value!r}") from e
-    if not math.isfinite(v):
-        raise InvalidInputError(f"{what} must be finite, got {value!r}")
-    return v
 
 
 def check_name(name: object, kind: str) -> str:

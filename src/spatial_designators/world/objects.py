@@ -15,8 +15,9 @@ import pybullet
 
 from ..errors import InvalidInputError, UnknownNameError, WorldError
 from ..pose import Pose
+from ..pose import finite_number as finite
 from .bodies import BaseFrame, link_names, load_urdf_file, set_base_pose
-from .checks import check_name, finite
+from .checks import check_name
 from .client import WorldClient
 from .collisions import BodyEntry
 from .environments import Environments

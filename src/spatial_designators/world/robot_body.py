@@ -20,9 +20,9 @@ import pybullet
 
 from ..errors import InvalidInputError, WorldError
 from ..pose import Pose
+from ..pose import finite_number as finite
 from ..typing import BaseXYYaw as BaseXYYaw
 from .bodies import load_urdf_file, set_base_pose
-from .checks import finite
 from .collisions import BodyEntry
 from .interrupts import atomic, synchronized
 from .robot import RobotModel

@@ -18,8 +18,8 @@ import numpy as np
 import pybullet
 
 from ..errors import InvalidInputError
+from ..pose import finite_number as finite
 from .bodies import set_base_pose
-from .checks import finite
 from .client import WorldClient
 from .interrupts import atomic, restoring
 from .objects import Objects
