@@ -25,11 +25,13 @@ Quaternion: TypeAlias = tuple[float, float, float, float]
 """A unit quaternion ``(x, y, z, w)``."""
 
 Vector3: TypeAlias = tuple[float, float, float]
+"""A point or vector ``(x, y, z)``, m unless said otherwise."""
 GeometryKind: TypeAlias = Literal["box", "cylinder", "sphere", "mesh"]
 """Collision geometry kinds of a URDF link."""
+SurfaceShape: TypeAlias = Literal["box", "disc", "union", "mesh"]
+"""The shape kinds of a support surface's region (:mod:`spatial_designators.world.regions`)."""
 JointType: TypeAlias = Literal["fixed", "revolute", "continuous", "prismatic", "floating", "planar"]
 """URDF joint types."""
-"""A point or vector ``(x, y, z)``, m unless said otherwise."""
 
 Bounds: TypeAlias = tuple[float, float, float, float]
 """A world rectangle ``(xmin, ymin, xmax, ymax)`` in metres; entries may be infinite."""

@@ -11,6 +11,22 @@ from spatial_designators.cli import main
 FORK = "((left-of plate-1) (near plate-1) (for fork-1) (on kitchen_island_surface))"
 PNG = b"\x89PNG\r\n\x1a\n"
 
+#: The per-surface keys of the summary (issue 13 added the region's: shape to holes).
+SURFACE_KEYS = {
+    "name",
+    "center",
+    "yaw",
+    "size",
+    "top_z",
+    "shape",
+    "vertex_count",
+    "area",
+    "height",
+    "level",
+    "outline",
+    "holes",
+}
+
 
 @pytest.fixture
 def scene(tmp_path):
@@ -31,7 +47,9 @@ def test_inspect_json_contract(scene, capsys):
     data = json.loads(capsys.readouterr().out)
     assert set(data) == {"surfaces", "objects", "robot"}
     island = next(s for s in data["surfaces"] if s["name"] == "kitchen_island_surface")
-    assert set(island) == {"name", "center", "yaw", "size", "top_z"}
+    assert set(island) == SURFACE_KEYS
+    assert island["shape"] == "box" and island["vertex_count"] == 4 and island["level"] == 0
+    assert island["area"] == pytest.approx(0.8 * 2.45) and island["holes"] == []
     assert island["top_z"] == pytest.approx(0.861, abs=0.005)
     (plate,) = data["objects"]
     assert set(plate) == {"name", "type", "position", "orientation", "yaw", "aabb"}

@@ -21,6 +21,22 @@ SCENE = {
     ],
 }
 
+#: The per-surface keys of the summary (issue 13 added the region's: shape to holes).
+SURFACE_KEYS = {
+    "name",
+    "center",
+    "yaw",
+    "size",
+    "top_z",
+    "shape",
+    "vertex_count",
+    "area",
+    "height",
+    "level",
+    "outline",
+    "holes",
+}
+
 
 def test_load_scene_from_a_dict_places_objects():
     with load_scene(SCENE, visual_shapes=False) as world:
@@ -44,7 +60,7 @@ def test_scene_summary_has_exactly_the_documented_shape():
         "table_surface",
     ]
     for s in summary["surfaces"]:
-        assert set(s) == {"name", "center", "yaw", "size", "top_z"}
+        assert set(s) == SURFACE_KEYS
         assert len(s["center"]) == 2 and len(s["size"]) == 2
     sink = summary["surfaces"][1]
     assert sink["center"] == pytest.approx([1.535, 0.515]) and sink["yaw"] == pytest.approx(math.pi)

@@ -25,17 +25,17 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..costmaps.generators import yaw_offsets
-from .orientation import EDGE_YAWS_RAD, edge_yaw
 from .rules_placed import reference_base_yaw
 
 if TYPE_CHECKING:
     from ..designators import Designator
     from ..world import Surface
+    from ..world.regions import SurfaceRegion
     from .context import PlacedInfo, RelationContext
 
 
@@ -134,6 +134,48 @@ def allowed_frame_box(
     )
 
 
+def allowed_frame_region(
+    surface: Surface, footprint: Footprint, yaws_in_world_rad: Iterable[float]
+) -> SurfaceRegion:
+    """Where the frame of an object with ``footprint`` may go on a surface of any shape.
+
+    The region eroded by the footprint (:func:`~..world.regions.allowed_region`): exact for
+    a round footprint and for one yaw; for several yaws the footprint is the convex hull of
+    its outlines at all of them, which is conservative between the sampled yaws. The result
+    is a region of kind ``"union"`` (possibly empty) in the world, m.
+    """
+    from ..world.regions import SurfaceRegion, allowed_region
+
+    if footprint.is_round:
+        offsets = footprint.points_xy_m
+    else:
+        turned = []
+        for yaw in yaws_in_world_rad:
+            c, s = math.cos(yaw), math.sin(yaw)
+            pts = footprint.points_xy_m
+            turned.append(
+                np.column_stack([c * pts[:, 0] - s * pts[:, 1], s * pts[:, 0] + c * pts[:, 1]])
+            )
+        offsets = np.concatenate(turned) if turned else footprint.points_xy_m
+    allowed = allowed_region(surface.region, offsets, footprint.radius_m)
+    return SurfaceRegion(allowed, "union", surface.top_z_m)
+
+
+def footprint_in_world(footprint: Footprint, x_m: float, y_m: float, yaw_rad: float) -> Any:
+    """The footprint of an object whose frame is at (x, y) with yaw ``yaw_rad``, m.
+
+    A shapely shape in the world (a circumscribed polygon for a disc).
+    """
+    from ..world.regions import footprint_shape
+
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    pts = footprint.points_xy_m
+    world = np.column_stack(
+        [x_m + c * pts[:, 0] - s * pts[:, 1], y_m + s * pts[:, 0] + c * pts[:, 1]]
+    )
+    return footprint_shape(world, footprint.radius_m)
+
+
 def placed_footprint(ctx: RelationContext, placed: PlacedInfo) -> Footprint:
     """The footprint of a designator's placed object (see the module docstring)."""
     info = placed.type_info
@@ -171,5 +213,5 @@ def placed_yaws(ctx: RelationContext, designator: Designator, surface: Surface) 
     )
     bases = [reference_base_yaw(ctx, name, designator) for name in references]
     if not bases:
-        bases = [surface.yaw_rad + edge_yaw(e) for e in EDGE_YAWS_RAD]
+        bases = surface.edge_yaws_rad()
     return [b + d for b in bases for d in offsets]

@@ -4,7 +4,11 @@ The viewer stands at the edge of REF's support closest to REF (longer edges pref
 cram-reference 5.1) facing into the surface; that edge gives the axis and the half-plane
 (table 5.2) and the field is ``|cos|`` of the angle between the offset from REF and that axis,
 zero on the other half-plane (5.3), in the support's frame. REF is measured from the centre of
-its bounding box. A REF standing on no surface uses the world axes, viewed from the front
+its bounding box. On a support that is not a rectangle (a round table, an L-shaped counter)
+the viewer stands at the region's closest outline segment (longer edges preferred, the long
+axis from its minimum-area bounding rectangle; a disc's viewer faces its centre) and the
+relations are meant in the frame facing into the region from there. A REF standing on no
+surface uses the world axes, viewed from the front
 (world -x), as in CRAM HEAD.
 
 Beyond the thesis: ``(viewpoint V)`` with V an object name, ``robot``, or a point ``(x y)``
@@ -75,6 +79,9 @@ def field_frame(
         axis, predicate = relation_axis(relation, "front")
         return ref.center_xy_in_world, 0.0, axis, predicate
     s = ref.support
+    if s.shape != "box":  # the viewer at the region's closest edge, facing into it
+        axis, predicate = relation_axis(relation, "front")
+        return ref.center_xy_in_world, s.viewer_yaw_rad(*ref.center_xy_in_world), axis, predicate
     edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
     axis, predicate = relation_axis(relation, edge)
     return ref.center_xy_in_world, s.yaw_rad, axis, predicate

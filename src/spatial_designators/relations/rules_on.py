@@ -22,16 +22,24 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..costmaps import FunctionCost, OrientedBoxCost, constant_height_generator
+from ..costmaps import FunctionCost, OrientedBoxCost, PolygonCost, constant_height_generator
 from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
 from ..logic import RuleBase, Substitution, Symbol, unify, walk
 from ..typing import HeightGenerator
-from .context import RelationContext
-from .footprint import allowed_frame_box, placed_footprint, placed_yaws
+from .context import PlacedInfo, RelationContext
+from .footprint import (
+    Footprint,
+    allowed_frame_box,
+    allowed_frame_region,
+    placed_footprint,
+    placed_yaws,
+)
 from .properties import single
+from .support_check import ground_under, probe_points
 
 if TYPE_CHECKING:
     from ..designators import Designator, Resolver
+    from ..world import Surface
 
 MODULE = "relations.on"
 
@@ -68,33 +76,51 @@ RULES = """
 """
 
 
-def footprint(ctx: RelationContext, surface_name: str, designator: Designator) -> OrientedBoxCost:
+def footprint(
+    ctx: RelationContext, surface_name: str, designator: Designator
+) -> OrientedBoxCost | PolygonCost:
     """Where the placed object's frame keeps its whole footprint on the surface (1, else 0).
 
     The true footprint (:mod:`.footprint`): a disc for round objects, the oriented outline at
-    every yaw the designator tries for the others.
+    every yaw the designator tries for the others. A rectangle gives a rectangle of allowed
+    frame positions; any other region (a disc, an L, a mesh top, one with holes) is eroded by
+    the footprint (:func:`.footprint.allowed_frame_region`) and rasterised by its rings.
     """
     surface = ctx.surface(surface_name)
     placed = ctx.placed(designator)
     shape = placed_footprint(ctx, placed)
-    box = allowed_frame_box(surface, shape, placed_yaws(ctx, designator, surface))
+    yaws = placed_yaws(ctx, designator, surface)
+    if surface.shape != "box":
+        allowed = allowed_frame_region(surface, shape, yaws)
+        if allowed.area_m2 <= 0.0:
+            raise _too_small(surface, placed, shape)
+        return PolygonCost.from_rings(
+            allowed.rings_xy(), name=f"on-{surface.name}", score=FOOTPRINT_SCORE
+        )
+    box = allowed_frame_box(surface, shape, yaws)
     if box.empty:
-        what = placed.type or "the placed object"
-        outline = (
-            f"radius {shape.radius_m:.3f} m"
-            if shape.is_round
-            else f"{placed.extents_xy_m[0]:.3f} x {placed.extents_xy_m[1]:.3f} m"
-        )
-        raise NoCandidatesError(
-            f"surface '{surface.name}' ({surface.size_xy_m[0]:.3f} x {surface.size_xy_m[1]:.3f} m)"
-            f" is too small for {what} (footprint {outline})"
-        )
+        raise _too_small(surface, placed, shape)
     return OrientedBoxCost(
         box.centre_xy_in_world,
         box.yaw_rad,
         box.half_size_xy_m,
         name=f"on-{surface.name}",
         score=FOOTPRINT_SCORE,
+    )
+
+
+def _too_small(surface: Surface, placed: PlacedInfo, shape: Footprint) -> NoCandidatesError:
+    """The error of a surface on which the placed object's footprint fits nowhere."""
+    what = placed.type or "the placed object"
+    outline = (
+        f"radius {shape.radius_m:.3f} m"
+        if shape.is_round
+        else f"{placed.extents_xy_m[0]:.3f} x {placed.extents_xy_m[1]:.3f} m"
+    )
+    return NoCandidatesError(
+        f"surface '{surface.name}' ({surface.shape}, {surface.region.area_m2:.3f} m^2 in a"
+        f" {surface.size_xy_m[0]:.3f} x {surface.size_xy_m[1]:.3f} m rectangle)"
+        f" is too small for {what} (footprint {outline})"
     )
 
 
@@ -122,9 +148,24 @@ def side(ctx: RelationContext, side_name: str, designator: Designator) -> Functi
 
 
 def height(ctx: RelationContext, surface_name: str, designator: Designator) -> HeightGenerator:
-    """Constant height: the placed object's frame z when it rests on the surface, m."""
+    """The placed object's frame z when it rests on the surface at (x, y), m.
+
+    The surface top, or the real geometry under the footprint where it stands higher (a
+    counter's cabinet mesh a few millimetres above its surface box: :mod:`.support_check`).
+    Without a known type the constant surface top.
+    """
     surface = ctx.surface(surface_name)
-    return constant_height_generator(ctx.resting_z(ctx.placed(designator), surface))
+    placed = ctx.placed(designator)
+    resting = ctx.resting_z(placed, surface)
+    if placed.type is None or placed.type not in ctx.world.object_types.names:
+        return constant_height_generator(resting)
+    shape = placed_footprint(ctx, placed)
+
+    def generate(x_m: float, y_m: float) -> list[float]:
+        ground = ground_under(ctx, surface, probe_points(shape, x_m, y_m, 0.0))
+        return [resting + (ground.top_z_m - surface.top_z_m)]
+
+    return generate
 
 
 def install(resolver: Resolver, ctx: RelationContext) -> None:

@@ -67,6 +67,8 @@ def reference_base_yaw(ctx: RelationContext, ref_name: str, designator: Designat
         return math.atan2(ry - vy, rx - vx)  # the viewer's line of sight
     if ref.support is not None:
         s = ref.support
+        if s.shape != "box":
+            return s.viewer_yaw_rad(*ref.center_xy_in_world)
         edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
         return s.yaw_rad + edge_yaw(edge)
     return 0.0
@@ -93,6 +95,8 @@ def surface_aligned(
     def generate(x_m: float, y_m: float, previous: list[Quaternion]) -> list[Quaternion]:
         if previous:
             return previous
+        if s.shape != "box":
+            return _sampled(ctx, s.viewer_yaw_rad(x_m, y_m))
         edge = closest_edge((x_m, y_m), s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
         return _sampled(ctx, s.yaw_rad + edge_yaw(edge))
 

@@ -48,3 +48,35 @@ def mesh_hull_points(
         raise
     except Exception as e:  # trimesh raises many types for bad files
         raise ModelLoadError(f"cannot read mesh '{mesh_path}': {e}") from e
+
+
+def mesh_triangles(
+    path: str | os.PathLike[str], scale: Sequence[float] = (1.0, 1.0, 1.0)
+) -> np.ndarray:
+    """Return a mesh file's triangles, scaled, in the mesh frame: ``(T, 3, 3)``, m.
+
+    For the upward faces of a support surface (:mod:`.regions`): unlike the convex hull, the
+    real faces keep an L-shaped top L-shaped and a sink's cut-out open.
+
+    Raises:
+        ModelLoadError: as :func:`mesh_hull_points`.
+    """
+    mesh_path = Path(path)
+    if not mesh_path.is_file():
+        raise ModelLoadError(f"mesh file '{mesh_path}' does not exist")
+    try:
+        import trimesh
+
+        mesh = trimesh.load(str(mesh_path), force="mesh", process=False)
+        if not isinstance(mesh, trimesh.Trimesh):
+            raise ValueError(f"not a triangle mesh ({type(mesh).__name__})")
+        triangles = np.asarray(mesh.triangles, dtype=np.float64) * np.asarray(scale, dtype=float)
+        if not np.all(np.isfinite(triangles)):
+            raise ValueError("a vertex coordinate is not finite")
+        if triangles.size and np.abs(triangles).max() > MAX_MODEL_LENGTH_M:
+            raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
+        return read_only(triangles)
+    except ModelLoadError:
+        raise
+    except Exception as e:  # trimesh raises many types for bad files
+        raise ModelLoadError(f"cannot read mesh '{mesh_path}': {e}") from e

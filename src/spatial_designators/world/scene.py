@@ -346,11 +346,18 @@ def _r(value: float) -> float:
 def scene_summary(world: World) -> dict[str, Any]:
     """Describe the world's surfaces, objects and robot as JSON-ready data.
 
-    Returns ``{"surfaces": [{"name", "center": [x, y], "yaw", "size": [sx, sy], "top_z"}],
-    "objects": [{"name", "type", "position": [x, y, z], "orientation": [qx, qy, qz, qw],
-    "yaw", "aabb": [[xmin, ymin, zmin], [xmax, ymax, zmax]]}], "robot": {"type": "pr2",
-    "base": [x, y, yaw]} | None}``: world frame, metres, radians; a surface's size is along
-    its own x and y, its yaw that frame's rotation about z. Values are rounded to 1e-9.
+        Returns ``{"surfaces": [{"name", "center": [x, y], "yaw", "size": [sx, sy], "top_z",
+        "shape", "vertex_count", "area", "height", "level", "outline", "holes"}],
+        "objects": [{"name", "type", "position": [x, y, z], "orientation": [qx, qy, qz, qw],
+        "yaw", "aabb": [[xmin, ymin, zmin], [xmax, ymax, zmax]]}], "robot": {"type": "pr2",
+        "base": [x, y, yaw]} | None}``: world frame, metres, radians; a surface's size is along
+        its own x and y, its yaw that frame's rotation about z (for a region that is not a box,
+    its minimum-area bounding rectangle). ``shape`` is ``"box"``, ``"disc"``, ``"union"`` or
+    ``"mesh"``; ``vertex_count`` counts the vertices of all rings; ``area`` is in m^2 (holes
+    excluded); ``height`` is the top's z (m); ``level`` is 0 for the lowest surface under the same
+    footprint, 1 for the next up; ``outline`` and ``holes`` are the region's rings, each
+    ``[[x, y], ...]`` counter-clockwise for an outline (several for a region in parts). Values are
+    rounded to 1e-9.
     """
     surfaces = [
         {
@@ -359,6 +366,13 @@ def scene_summary(world: World) -> dict[str, Any]:
             "yaw": _r(s.yaw_rad),
             "size": [_r(v) for v in s.size_xy_m],
             "top_z": _r(s.top_z_m),
+            "shape": s.shape,
+            "vertex_count": s.region.vertex_count,
+            "area": _r(s.region.area_m2),
+            "height": _r(s.top_z_m),
+            "level": s.level,
+            "outline": [[[_r(v) for v in p] for p in ring] for ring in s.region.exteriors_xy()],
+            "holes": [[[_r(v) for v in p] for p in ring] for ring in s.region.holes_xy()],
         }
         for s in world.surfaces.values()
     ]

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
 
@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import ModelLoadError, UnknownNameError
 from ..pose import Pose, normalize_angle, quaternion_from_yaw, rotation_matrix
-from ..typing import vector3
+from ..typing import SurfaceShape, vector3
 from .geometry import (
     Aabb,
     OrientedBox,
@@ -31,15 +31,32 @@ from .geometry import (
     sphere_points,
     transform_points,
 )
+from .regions import (
+    SurfaceRegion,
+    bounding_rectangle,
+    inward_yaw_rad,
+    link_region,
+    rectangle_region,
+)
 from .urdf import Geometry, PackageMap, UrdfModel, read_urdf
 
 SURFACE_SUFFIX = "_surface"
 """Links whose name ends with this are support surfaces unless the caller lists them."""
 
 
+DISC_VIEWER_YAWS = 16
+"""Yaws standing for every direction a viewer may face a round (or many-sided) region from."""
+
+
 @dataclass(frozen=True)
 class Surface:
-    """A horizontal support rectangle in the world frame.
+    """A horizontal support surface in the world frame: a 2-D region at a height.
+
+    The region (:mod:`.regions`) is the top of the link's collision geometry: a rectangle for
+    one box, a disc for a cylinder, a union (L-shapes, gaps) or a mesh's upward faces; it may
+    have holes. The rectangle fields are the region's frame: for a box its own rectangle, for
+    any other shape its minimum-area bounding rectangle (x axis nearest the link's), which
+    gives the "long axis" of the closest-edge rule and the table-setting rows.
 
     Attributes:
         name: The link's name.
@@ -48,6 +65,11 @@ class Surface:
         size_xy_m: Extents along the rectangle's own x and y axes, m.
         top_z_m: Height of the top face in the world, m.
         environment: Name of the environment the link belongs to.
+        support_region: The support region (:attr:`region`); default: the rectangle itself.
+        level: 0 for the lowest surface under the same footprint, 1 for the next (a shelf's
+            boards 0, 1, 2 from the bottom).
+        parent_link: The link the surface link hangs from (the furniture body whose top it
+            annotates), or None.
     """
 
     name: str
@@ -56,6 +78,27 @@ class Surface:
     size_xy_m: tuple[float, float]
     top_z_m: float
     environment: str = ""
+    support_region: SurfaceRegion | None = field(default=None, compare=False, repr=False)
+    level: int = 0
+    parent_link: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.support_region is None:
+            rectangle = rectangle_region(
+                self.center_xy_in_world, self.yaw_rad, self.size_xy_m, self.top_z_m
+            )
+            object.__setattr__(self, "support_region", rectangle)
+
+    @property
+    def region(self) -> SurfaceRegion:
+        """The support region (the rectangle unless the link's geometry says otherwise)."""
+        assert self.support_region is not None  # set by __post_init__
+        return self.support_region
+
+    @property
+    def shape(self) -> SurfaceShape:
+        """The region's kind: ``"box"``, ``"disc"``, ``"union"`` or ``"mesh"``."""
+        return self.region.kind
 
     @property
     def pose_in_world(self) -> Pose:
@@ -70,7 +113,9 @@ class Surface:
         return (c * dx + s * dy, -s * dx + c * dy)
 
     def contains_xy(self, x: float, y: float, margin_m: float = 0.0) -> bool:
-        """Whether world (x, y) lies inside the rectangle shrunk by ``margin_m`` on every side."""
+        """Whether world (x, y) lies inside the region, at least ``margin_m`` inside its edges."""
+        if self.region.kind != "box":
+            return self.region.contains_xy(x, y, margin_m)
         u, v = self.to_surface_xy(x, y)
         return (
             abs(u) <= 0.5 * self.size_xy_m[0] - margin_m
@@ -78,20 +123,71 @@ class Surface:
         )
 
     def corners_xy_in_world(self) -> np.ndarray:
-        """Return the 4 corners (x, y) in the world, counter-clockwise, shape ``(4, 2)``."""
+        """Return the rectangle's 4 corners (x, y) in the world, counter-clockwise, ``(4, 2)``."""
         hx, hy = 0.5 * self.size_xy_m[0], 0.5 * self.size_xy_m[1]
         local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
         c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
         return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.center_xy_in_world)
 
+    def viewer_yaw_rad(self, x: float, y: float) -> float:
+        """World yaw (rad) of a viewer at the edge closest to (x, y), facing into the surface.
+
+        A rectangle: cram-reference 5.1 (longer edges preferred); any other region: its
+        closest outline segment, the long axis from the bounding rectangle
+        (:func:`.regions.inward_yaw_rad`); a disc: towards its centre.
+        """
+        from ..relations.orientation import support_aligned_yaw
+
+        if self.region.kind == "box":
+            return support_aligned_yaw(
+                (x, y), self.center_xy_in_world, self.yaw_rad, self.size_xy_m
+            )
+        sx, sy = self.size_xy_m
+        long_yaw = self.yaw_rad if sx >= sy else self.yaw_rad + 0.5 * math.pi
+        aspect = max(sx, sy) / max(min(sx, sy), 1e-9)
+        return inward_yaw_rad(self.region, (x, y), long_yaw, aspect)
+
+    def edge_yaws_rad(self) -> list[float]:
+        """The yaws (rad) :meth:`viewer_yaw_rad` can give anywhere on the surface.
+
+        A rectangle's four edges; a disc's viewer can face any way (:data:`DISC_VIEWER_YAWS`
+        evenly spaced yaws stand for them); any other region the inward normals of its
+        outline segments (evenly spaced yaws again when there are more than that).
+        """
+        from ..relations.orientation import EDGE_YAWS_RAD, edge_yaw
+
+        if self.region.kind == "box":
+            return [self.yaw_rad + edge_yaw(e) for e in EDGE_YAWS_RAD]
+        evenly = [k * 2.0 * math.pi / DISC_VIEWER_YAWS for k in range(DISC_VIEWER_YAWS)]
+        if self.region.kind == "disc":
+            return evenly
+        yaws: dict[float, float] = {}
+        for ring in self.region.exteriors_xy():
+            d = np.roll(ring, -1, axis=0) - ring
+            for dx, dy in d[np.hypot(d[:, 0], d[:, 1]) > 1e-9]:
+                yaw = math.atan2(dx, -dy)
+                yaws.setdefault(round(yaw, 6), yaw)
+        return list(yaws.values()) if len(yaws) <= DISC_VIEWER_YAWS else evenly
+
     def to_dict(self) -> dict[str, object]:
-        """JSON form ``{"name", "center": [x, y], "yaw", "size": [sx, sy], "top_z"}``."""
+        """JSON form: the rectangle frame and the region.
+
+        ``{"name", "center": [x, y], "yaw", "size": [sx, sy], "top_z", "shape", "vertex_count",
+        "area" (m^2), "height" (m, = top_z), "level", "outline": [ring, ...],
+        "holes": [ring, ...]}``, rings as ``[[x, y], ...]`` in the world, m.
+        """
         return {
             "name": self.name,
             "center": list(self.center_xy_in_world),
             "yaw": self.yaw_rad,
             "size": list(self.size_xy_m),
             "top_z": self.top_z_m,
+            "shape": self.shape,
+            "vertex_count": self.region.vertex_count,
+            "area": self.region.area_m2,
+            "height": self.top_z_m,
+            "level": self.level,
+            **self.region.to_json(),
         }
 
 
@@ -154,6 +250,45 @@ def _rectangle(name: str, link: EnvironmentLink, environment: str) -> Surface:
     return Surface(name, (float(center[0]), float(center[1])), yaw, size, top, environment)
 
 
+def _surface(name: str, link: EnvironmentLink, environment: str, parent: str | None) -> Surface:
+    """The surface of a link: its region, and the rectangle frame of that region."""
+    region = link_region(link.pose_in_world, link.collisions)
+    rectangle = _rectangle(name, link, environment)
+    if region is None:  # no upward face (a sphere, a tilted box): its bounding rectangle
+        return replace(rectangle, parent_link=parent)
+    if region.kind == "box":
+        return replace(rectangle, support_region=region, parent_link=parent)
+    centre, yaw, size = bounding_rectangle(region, link.pose_in_world.yaw)
+    yaw = normalize_angle(yaw)
+    if yaw <= -math.pi + 1e-9:
+        yaw = math.pi
+    return Surface(name, centre, yaw, size, region.top_z_m, environment, region, 0, parent)
+
+
+#: Surfaces sharing less than this area (m^2) do not stand under one another (touching edges).
+LEVEL_OVERLAP_M2 = 1e-4
+
+
+def with_levels(surfaces: Iterable[Surface]) -> list[Surface]:
+    """The surfaces with their :attr:`Surface.level`: how many lower surfaces they overlap.
+
+    Surfaces overlap when their regions share at least :data:`LEVEL_OVERLAP_M2` of area; a
+    lower one is at least 1 mm lower. A shelf's boards get 0, 1, 2 from the bottom; a table
+    beside a counter 0.
+    """
+    items = list(surfaces)
+    out = []
+    for s in items:
+        below = {
+            round(t.top_z_m, 3)
+            for t in items
+            if t.top_z_m < s.top_z_m - 1e-3
+            and s.region.overlaps_area_m2(t.region) >= LEVEL_OVERLAP_M2
+        }
+        out.append(replace(s, level=len(below)))
+    return out
+
+
 class SemanticMap:
     """An environment read from a URDF: links with world poses, boxes, support surfaces."""
 
@@ -195,8 +330,10 @@ class SemanticMap:
             for n in chosen:
                 if not model.link(n).collisions:
                     raise ModelLoadError(f"surface link '{n}' of {self.name} has no collision")
+        parents = {j.child: j.parent for j in model.joints}
+        surfaces = [_surface(n, self.links[n], self.name, parents.get(n)) for n in chosen]
         self.surfaces: Mapping[str, Surface] = MappingProxyType(
-            {n: _rectangle(n, self.links[n], self.name) for n in chosen}
+            {s.name: s for s in with_levels(surfaces)}
         )
         self._boxes: dict[str, tuple[OrientedBox, ...]] = {}
 
@@ -238,11 +375,15 @@ class SemanticMap:
         return self._boxes[link_name]
 
     def surface_below(self, x: float, y: float, below_z_m: float = math.inf) -> Surface | None:
-        """Return the highest surface containing (x, y) whose top is below ``below_z_m``."""
+        """Return the highest surface holding (x, y) with its top at most ``below_z_m``, m.
+
+        The support of an object whose bottom is at ``below_z_m`` (a shelf's lower board,
+        not the ones above it), or None.
+        """
         best: Surface | None = None
         for s in self.surfaces.values():
             if (
-                s.top_z_m < below_z_m
+                s.top_z_m <= below_z_m
                 and s.contains_xy(x, y)
                 and (best is None or s.top_z_m > best.top_z_m)
             ):

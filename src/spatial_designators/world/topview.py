@@ -57,10 +57,13 @@ def top_view(world: World, grid: Grid, pixels_per_cell: float = 1.0) -> np.ndarr
                     continue
                 hull = cv2.convexHull(to_pixels(corners[:, :2]))
                 cv2.fillConvexPoly(image, hull, _FURNITURE)
-    for surface in world.surfaces.values():
-        pts = to_pixels(np.asarray(surface.corners_xy_in_world(), dtype=float))
-        cv2.fillConvexPoly(image, pts, _SURFACE)
-        cv2.polylines(image, [pts], True, _SURFACE_EDGE, 1)
+    for surface in world.surfaces.values():  # the real region: a disc, an L, holes
+        outlines = [to_pixels(np.asarray(r, dtype=float)) for r in surface.region.exteriors_xy()]
+        holes = [to_pixels(np.asarray(r, dtype=float)) for r in surface.region.holes_xy()]
+        cv2.fillPoly(image, outlines, _SURFACE)
+        if holes:
+            cv2.fillPoly(image, holes, _FURNITURE)
+        cv2.polylines(image, outlines + holes, True, _SURFACE_EDGE, 1)
     for name in world.object_names:
         box = world.object(name).box_in_world
         hx, hy, _ = box.half_extents_m

@@ -28,6 +28,9 @@ class PolygonCost(CostFunction):
     Attributes:
         vertices_xy_m: The polygon's vertices ``((x, y), ...)``, metres, at least 3; the last
             connects back to the first.
+        extra_rings_xy_m: More rings of the same region, each like ``vertices_xy_m``: its
+            holes and its other parts (a support region with a sink cut-out, a counter with a
+            gap); the even-odd rule counts every ring's crossings.
         invert: 0 inside and 1 outside instead.
         name: Default derived from the vertices.
         score: Default 3 (the semantic-map footprint / supporting-object score).
@@ -36,6 +39,7 @@ class PolygonCost(CostFunction):
     vertices_xy_m: tuple[tuple[float, float], ...]
     invert: bool = False
     _: KW_ONLY
+    extra_rings_xy_m: tuple[tuple[tuple[float, float], ...], ...] = ()
     name: str = ""
     score: float = 3.0
     _cheap: ClassVar[bool] = True
@@ -47,6 +51,15 @@ class PolygonCost(CostFunction):
                 f"vertices_xy_m must be >= 3 finite (x, y) pairs, got {self.vertices_xy_m!r}"
             )
         object.__setattr__(self, "vertices_xy_m", tuple((float(x), float(y)) for x, y in v))
+        rings = []
+        for ring in self.extra_rings_xy_m:
+            r = np.asarray(ring, dtype=float)
+            if r.ndim != 2 or r.shape[1] != 2 or r.shape[0] < 3 or not np.all(np.isfinite(r)):
+                raise InvalidInputError(
+                    f"each extra ring must be >= 3 finite (x, y) pairs, got {ring!r}"
+                )
+            rings.append(tuple((float(x), float(y)) for x, y in r))
+        object.__setattr__(self, "extra_rings_xy_m", tuple(rings))
         if not self.name:
             desc = ";".join(f"{x:.6g},{y:.6g}" for x, y in self.vertices_xy_m)
             object.__setattr__(
@@ -67,17 +80,39 @@ class PolygonCost(CostFunction):
         pts = tuple((float(p[0]), float(p[1])) for p in vertices_xy_m)
         return cls(pts, invert, name=name, score=score)
 
+    @classmethod
+    def from_rings(
+        cls,
+        rings_xy_m: Sequence[np.ndarray | Sequence[Sequence[float]]],
+        *,
+        name: str = "",
+        score: float = 3.0,
+    ) -> PolygonCost:
+        """1 inside a region given by all its rings (outlines and holes), even-odd rule."""
+        as_tuples = [tuple((float(p[0]), float(p[1])) for p in ring) for ring in rings_xy_m]
+        if not as_tuples:
+            raise InvalidInputError("a region needs at least one ring")
+        return cls(
+            as_tuples[0], False, extra_rings_xy_m=tuple(as_tuples[1:]), name=name, score=score
+        )
+
+    def _rings(self) -> list[np.ndarray]:
+        return [np.asarray(r) for r in (self.vertices_xy_m, *self.extra_rings_xy_m)]
+
+    def _all_vertices(self) -> np.ndarray:
+        return np.concatenate(self._rings())
+
     @cached_property
     def _edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        v = np.asarray(self.vertices_xy_m)
-        w = np.roll(v, -1, axis=0)
+        v = self._all_vertices()
+        w = np.concatenate([np.roll(r, -1, axis=0) for r in self._rings()])
         return v[:, 0], v[:, 1], w[:, 0], w[:, 1]
 
     def bounds(self) -> Bounds | None:
         """The vertices' bounding box when not inverted, else None."""
         if self.invert:
             return None
-        v = np.asarray(self.vertices_xy_m)
+        v = self._all_vertices()
         return (
             float(v[:, 0].min()),
             float(v[:, 1].min()),
