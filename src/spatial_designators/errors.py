@@ -134,6 +134,9 @@ class DesignatorResolutionError(DesignatorError):
         candidates: How many candidates the generators produced.
         rejections: For each validator name, how many candidates it rejected.
         reason: A short human explanation of why the stream ended.
+        notes: Why generators produced nothing.
+        rejection_reasons: For the validators that say why, how many candidates each reason
+            rejected (``"support: rests on sink_area_sink, not a surface"`` -> 12).
     """
 
     def __init__(
@@ -143,13 +146,18 @@ class DesignatorResolutionError(DesignatorError):
         rejections: Mapping[str, int],
         reason: str,
         notes: Iterable[str] = (),
+        rejection_reasons: Mapping[str, int] | None = None,
     ) -> None:
         self.description = description
         self.notes = tuple(notes)
         self.candidates = candidates
         self.rejections = dict(rejections)
         self.reason = reason
+        self.rejection_reasons = dict(rejection_reasons or {})
         per_validator = ", ".join(f"{k}: {v}" for k, v in sorted(self.rejections.items()))
+        if self.rejection_reasons:
+            top = sorted(self.rejection_reasons.items(), key=lambda kv: -kv[1])[:3]
+            per_validator += " (" + "; ".join(f"{k}: {v}" for k, v in top) + ")"
         super().__init__(
             f"unable to resolve designator {description}: {reason}; "
             f"{candidates} candidate(s) generated; rejections by validator: "

@@ -41,6 +41,8 @@ def _shown(value: object, limit: int = 80) -> str:
 
 def _number(value: object) -> float:
     """``value`` as a float; text and booleans are not numbers (``"1"``, ``True``)."""
+    if type(value) is float or type(value) is np.float64:  # the common case, without the
+        return float(value)  # Protocol check below (12 us a call: a fifth of a resolution)
     if isinstance(value, str | bytes | bool | np.bool_) or not isinstance(value, SupportsFloat):
         raise TypeError(f"not a number: {value!r}")
     return float(value)

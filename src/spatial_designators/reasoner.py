@@ -281,12 +281,15 @@ class SpatialReasoner:
     def placement(self, pose: Pose, designator: Designator | None = None) -> Placement:
         """Wrap a solution pose with its support and the validators' notes.
 
-        The support is the highest surface under the pose's (x, y) whose top is at most 1 cm
-        above the pose (a pose on the floor under a table has no support).
+        The support is the highest surface whose region holds the pose's (x, y) and whose top
+        is at most 1 cm above the placed object's lowest point (the pose itself without a known
+        type): a pose on a shelf's lower board names that board, one on the floor under a
+        table names none.
         """
-        surface = self.world.surface_below(pose.x, pose.y)
-        if surface is not None and pose.z < surface.top_z_m - 0.01:
-            surface = None
+        bottom = pose.z
+        if designator is not None:
+            bottom = self.context.bottom_z(self.context.placed(designator), pose)
+        surface = self.world.surface_below(pose.x, pose.y, bottom + 0.01)
         notes = self.notes(designator, pose) if designator is not None else {}
         return Placement(pose, None if surface is None else surface.name, **notes)
 

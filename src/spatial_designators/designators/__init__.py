@@ -16,4 +16,5 @@ from .resolver import ResolutionStats as ResolutionStats
 from .resolver import Resolver as Resolver
 from .resolver import SolutionStream as SolutionStream
 from .rules import pose_from_term as pose_from_term
+from .verdicts import Rejected as Rejected
 from .verdicts import Verdict as Verdict

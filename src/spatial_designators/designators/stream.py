@@ -23,7 +23,7 @@ from ..errors import (
     SpatialDesignatorError,
 )
 from .designator import _STREAM_END, Designator
-from .verdicts import Verdict, as_verdict, combine, is_valid
+from .verdicts import Rejected, Verdict, as_verdict, combine, is_valid
 
 
 @dataclass
@@ -49,6 +49,8 @@ class ResolutionStats:
         seconds: Wall time spent generating and validating, s.
         reason: Why the stream ended, or None while it may go on.
         notes: Why generators produced nothing (e.g. a costmap whose product vanished).
+        reasons: Per ``"validator: reason"``, the candidates rejected with a
+            :class:`~.verdicts.Rejected` reason.
     """
 
     candidates: int = 0
@@ -58,6 +60,7 @@ class ResolutionStats:
     seconds: float = 0.0
     reason: str | None = None
     notes: list[str] = field(default_factory=list)
+    reasons: Counter[str] = field(default_factory=Counter)
 
 
 class SolutionStream:
@@ -106,7 +109,8 @@ class SolutionStream:
         maybe_by: str | None = None
         for entry in self._validators:
             try:
-                verdict = as_verdict(entry.function(self._designator, candidate))
+                result = entry.function(self._designator, candidate)
+                verdict = as_verdict(result)
             except NoCandidatesError as e:
                 return False, entry.name, str(e)
             except SpatialDesignatorError:
@@ -117,6 +121,8 @@ class SolutionStream:
                     f"{type(e).__name__}: {e}"
                 ) from e
             if verdict is Verdict.REJECT:
+                if isinstance(result, Rejected):
+                    self.stats.reasons[f"{entry.name}: {result.reason}"] += 1
                 return False, entry.name, None
             if verdict is Verdict.MAYBE_REJECT and state is not Verdict.ACCEPT:
                 maybe_by = entry.name
@@ -192,4 +198,5 @@ class SolutionStream:
             dict(s.rejections),
             reason,
             notes=s.notes,
+            rejection_reasons=s.reasons,
         )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import enum
+from dataclasses import dataclass
 
 
 class Verdict(enum.Enum):
@@ -20,8 +21,22 @@ class Verdict(enum.Enum):
     MAYBE_REJECT = "maybe-reject"
 
 
+@dataclass(frozen=True)
+class Rejected:
+    """A validator's ``REJECT`` with the reason, which the diagnostics count.
+
+    Attributes:
+        reason: Why the candidate is rejected (``"rests on sink_area_sink, not a surface"``).
+    """
+
+    reason: str
+
+
 def as_verdict(value: object) -> Verdict:
-    """Coerce a validator result: a :class:`Verdict` as is, ``True`` as accept, else reject."""
+    """Coerce a validator result: a :class:`Verdict` as is, ``True`` as accept, else reject.
+
+    A :class:`Rejected` is a reject with its reason.
+    """
     if isinstance(value, Verdict):
         return value
     if value is True:

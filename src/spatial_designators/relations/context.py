@@ -5,7 +5,8 @@ A :class:`RelationContext` answers from a projection world and a knowledge base:
 * a **reference** (``plate-1`` in ``(left-of plate-1)``) must exist in the world; relations
   are measured from the centre of its bounding box (not its frame origin: scanned meshes
   have origins centimetres off their centre), and its support is the highest surface under
-  that centre;
+  that centre at or below its bottom (a cup on a shelf's lowest board stands on that board,
+  not on the boards above it);
 * the **placed object** (``(for fork-1)``) need not exist: its type is the world object's
   type, else a ``(type T)`` property, else read from its name (``fork-1`` -> ``fork``); its
   size and padding come from the knowledge base (shape class) and the type's geometry. A
@@ -22,12 +23,19 @@ from typing import TYPE_CHECKING
 
 from ..errors import InvalidInputError, UnknownNameError
 from ..knowledge import Knowledge, ObjectTypeInfo
+from ..world.geometry import lowest_z
 from .properties import single
 from .sizes import object_size
 
 if TYPE_CHECKING:
     from ..designators import Designator
+    from ..pose import Pose
     from ..world import Surface, World
+
+SUPPORT_SLACK_M = 0.02
+"""A surface whose top is at most this far above an object's lowest point supports it, m:
+resting objects sink into a mesh-hull surface by a few millimetres, and a scanned object's
+hull may stick out below its true base."""
 
 _TYPE_SUFFIX = re.compile(r"^(?P<type>.+?)(?:[-_]\d+)$")
 
@@ -118,12 +126,32 @@ class RelationContext:
     def __init__(self, world: World, knowledge: Knowledge) -> None:
         self.world = world
         self.knowledge = knowledge
+        #: :func:`.support_check.needs_rays` per (surface, environments): a plain dict, whose
+        #: single-key writes are atomic, so threads sharing the context at worst compute an
+        #: entry twice.
+        self.ground_cache: dict[tuple[str, tuple[str, ...]], bool] = {}
 
     # --- surfaces ----------------------------------------------------------------------------
 
     def surface(self, name: str) -> Surface:
         """The support surface ``name`` (UnknownNameError lists the known ones)."""
         return self.world.surface(str(name))
+
+    def support_of(self, designator: Designator) -> Surface | None:
+        """The surface a designator's placed object rests on, or None.
+
+        Its ``(on S)``, else the support of its first relation reference, else None (the
+        floor, or no relation).
+        """
+        from .rules import RELATION_KEYS
+
+        on = single(designator, "on")
+        if on is not None:
+            return self.surface(str(on))
+        for key, value in designator.properties:
+            if key in RELATION_KEYS and str(value) in self.world.object_names:
+                return self.reference(str(value)).support
+        return None
 
     # --- objects -----------------------------------------------------------------------------
 
@@ -143,9 +171,8 @@ class RelationContext:
             2.0 * obj.box_in_object.half_extents_m[1],
         )
         info = self._type_info(obj.type)
-        support = self.world.surface_below(cx, cy)
-        if support is not None and support.top_z_m > obj.aabb_in_world.max_m[2] + 1e-3:
-            support = None
+        # the highest surface at or below its bottom (a shelf's lower board, not the ones above)
+        support = self.world.surface_below(cx, cy, obj.aabb_in_world.min_m[2] + SUPPORT_SLACK_M)
         return ReferenceInfo(
             name=name,
             type=obj.type,
@@ -228,6 +255,13 @@ class RelationContext:
             return FLOOR_Z_M
         points = self.world.object_types.shape(placed.type).points_in_object
         return FLOOR_Z_M - float(points[:, 2].min())
+
+    def bottom_z(self, placed: PlacedInfo, pose: Pose) -> float:
+        """The z (m) of the placed object's lowest point with its frame at ``pose``."""
+        if placed.type is None or placed.type not in self.world.object_types.names:
+            return pose.z
+        points = self.world.object_types.shape(placed.type).points_in_object
+        return pose.z + lowest_z(points, pose.orientation)
 
     def resting_z(self, placed: PlacedInfo, surface: Surface) -> float:
         """The z (m) of the placed object's frame when it rests on ``surface`` (0 yaw)."""

@@ -7,6 +7,11 @@
   goes, since relations measure objects from there: for an object whose frame is off its
   centre (a mug, a scanned mesh) the functions are evaluated exactly at that point, as no cell
   centre lies there. Without ``for``, a threshold or a costmap: unknown.
+* ``support`` (priority 6.5, after ``collision``, which rejects most candidates for less):
+  a pose on a surface (its ``(on S)``, else the first relation reference's support) keeps the
+  placed object's footprint, at the pose's yaw, inside the surface's region, and rests flat on
+  that surface (:mod:`.support_check`: not on a sink insert, not over a hole); rejections say
+  why in the diagnostics. Unknown on the floor.
 * ``collision`` (priority 6): with ``(for OBJ)`` of a known type, the object placed at the pose
   must not penetrate any other household object, nor the environment by more than 1 cm
   (resting on the support touches it; the robot is ignored). The world is left exactly as it
@@ -22,10 +27,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..costmaps.product import evaluation_order
-from ..designators import Verdict
+from ..designators import Rejected, Verdict
 from ..errors import InvalidDistributionError, NoCandidatesError
 from ..pose import Pose
 from .context import PlacedInfo, RelationContext
+from .footprint import placed_footprint
+from .support_check import footprint_inside, ground_under, probe_points
 
 if TYPE_CHECKING:
     from ..costmaps import LocationCostmap
@@ -37,6 +44,8 @@ if TYPE_CHECKING:
 ENVIRONMENT_DEPTH_M = 0.01
 RELATION_THRESHOLD_PRIORITY = 5
 COLLISION_PRIORITY = 6
+#: After the collision check: that one rejects most candidates and costs half as much.
+SUPPORT_PRIORITY = 6.5
 
 
 def centre_xy(ctx: RelationContext, placed: PlacedInfo, pose: Pose) -> tuple[float, float]:
@@ -109,7 +118,26 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         deep = any(c.distance_m < -ENVIRONMENT_DEPTH_M for c in report.environment)
         return Verdict.REJECT if deep else Verdict.ACCEPT
 
+    def support(designator: Designator, candidate: Any) -> Verdict | Rejected:
+        if not isinstance(candidate, Pose):
+            return Verdict.UNKNOWN
+        surface = ctx.support_of(designator)
+        if surface is None:
+            return Verdict.UNKNOWN
+        placed = ctx.placed(designator)
+        shape = placed_footprint(ctx, placed)
+        yaw = candidate.yaw
+        if not footprint_inside(surface, shape, candidate.x, candidate.y, yaw):
+            return Rejected(f"footprint leaves {surface.name}")
+        if placed.type is None or placed.type not in ctx.world.object_types.names:
+            return Verdict.UNKNOWN
+        ground = ground_under(ctx, surface, probe_points(shape, candidate.x, candidate.y, yaw))
+        if ground.reason is not None:
+            return Rejected(ground.reason)
+        return Verdict.UNKNOWN
+
     resolver.register_validator(
         "relation-threshold", relation_threshold, priority=RELATION_THRESHOLD_PRIORITY
     )
+    resolver.register_validator("support", support, priority=SUPPORT_PRIORITY)
     resolver.register_validator("collision", collision, priority=COLLISION_PRIORITY)

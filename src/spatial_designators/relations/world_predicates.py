@@ -66,7 +66,8 @@ def supporting_surface_name(world: World, name: str) -> str | None:
     if obj.attached_to is not None:
         return None
     cx, cy, _ = obj.box_in_world.center.position
-    surface = world.surface_below(cx, cy)
+    bottom = obj.aabb_in_world.min_m[2]
+    surface = world.surface_below(cx, cy, bottom + SUPPORT_TOLERANCE_M)  # not a board above
     if surface is None:
         return None
     if abs(obj.aabb_in_world.min_m[2] - surface.top_z_m) > SUPPORT_TOLERANCE_M:

@@ -8,10 +8,15 @@ all environments of a world. World frame, metres.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
+
+import numpy as np
+import pybullet
 
 from ..errors import UnknownNameError
 from .bodies import link_names, load_urdf_file
@@ -23,6 +28,28 @@ from .object_types import default_kitchen_path
 from .semantic_map import SemanticMap, Surface
 from .snapshot import EnvironmentRecord
 from .urdf import PackageMap
+
+#: Rays that first hit a household object or the robot are cast again from just below its
+#: bounding box, at most this many times (objects stacked over the spot).
+RAY_RECASTS = 4
+
+
+@dataclass(frozen=True)
+class GroundHit:
+    """What a vertical ray meets first among the environments' links.
+
+    Attributes:
+        x_m, y_m: The ray's (x, y) in the world, m.
+        z_m: The height of the hit, m, or None when the ray met no environment link.
+        environment: The environment's name, or None.
+        link: The link's name, or None.
+    """
+
+    x_m: float
+    y_m: float
+    z_m: float | None
+    environment: str | None
+    link: str | None
 
 
 class Environments:
@@ -72,6 +99,49 @@ class Environments:
         return semantic_map
 
     @synchronized
+    def ground_hits(
+        self, points_xy_in_world: np.ndarray, from_z_m: float, to_z_m: float
+    ) -> list[GroundHit]:
+        """Cast vertical rays down from ``from_z_m`` to ``to_z_m`` at each (x, y), m.
+
+        pybullet ray tests against the real collision shapes (a static mesh's triangles, not
+        its hull); household objects and the robot are looked through (a ray that hits one is
+        cast again from just below that link's bounding box, :data:`RAY_RECASTS` times).
+        """
+        self._client.check_open()
+        cid = self._client.fresh_broadphase()
+        book = self._client.book
+        pts = np.asarray(points_xy_in_world, dtype=float).reshape(-1, 2)
+        start = np.full(len(pts), float(from_z_m))
+        found: list[GroundHit | None] = [None] * len(pts)
+        todo = list(range(len(pts)))
+        for _ in range(RAY_RECASTS + 1):
+            if not todo:
+                break
+            froms = [(pts[i, 0], pts[i, 1], start[i]) for i in todo]
+            tos = [(pts[i, 0], pts[i, 1], float(to_z_m)) for i in todo]
+            again = []
+            for i, hit in zip(
+                todo, pybullet.rayTestBatch(froms, tos, physicsClientId=cid), strict=True
+            ):
+                body, link_index, z = hit[0], hit[1], float(hit[3][2])
+                entry = book.bodies.get(body) if body >= 0 else None
+                if body < 0:
+                    found[i] = GroundHit(pts[i, 0], pts[i, 1], None, None, None)
+                elif entry is not None and entry.category == "environment":
+                    name = entry.link_names[link_index + 1]
+                    found[i] = GroundHit(pts[i, 0], pts[i, 1], z, entry.name, name)
+                else:  # through the object: on from just below its bounding box
+                    low = pybullet.getAABB(body, link_index, physicsClientId=cid)[0][2]
+                    start[i] = min(z, float(low)) - 1e-4
+                    again.append(i)
+            todo = again
+        return [
+            h if h is not None else GroundHit(pts[i, 0], pts[i, 1], None, None, None)
+            for i, h in enumerate(found)
+        ]
+
+    @synchronized
     def get(self, name: str) -> SemanticMap:
         """The semantic map of environment ``name``; :class:`UnknownNameError` lists them."""
         self._client.check_open()
@@ -104,11 +174,11 @@ class Environments:
         return surfaces[name]
 
     @synchronized
-    def surface_below(self, x: float, y: float) -> Surface | None:
-        """The highest surface whose rectangle contains world (x, y), m, or None."""
+    def surface_below(self, x: float, y: float, below_z_m: float = math.inf) -> Surface | None:
+        """The highest surface holding world (x, y) with its top at most ``below_z_m``, m."""
         best: Surface | None = None
         for record in self._client.book.environments.values():
-            s = record.semantic_map.surface_below(x, y)
+            s = record.semantic_map.surface_below(x, y, below_z_m)
             if s is not None and (best is None or s.top_z_m > best.top_z_m):
                 best = s
         return best

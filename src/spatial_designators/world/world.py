@@ -6,6 +6,7 @@ Life cycle :mod:`.client`, :mod:`.environments` and surfaces, :mod:`.objects`, t
 
 from __future__ import annotations
 
+import math
 import os
 import threading
 from collections.abc import Iterable, Mapping, Sequence
@@ -15,7 +16,7 @@ from ..pose import Pose
 from .client import WorldClient
 from .collisions import DEFAULT_PENETRATION_TOLERANCE_M, DEFAULT_TOUCH_DISTANCE_M, ContactReport
 from .contacts import Contacts
-from .environments import Environments
+from .environments import Environments, GroundHit
 from .object_types import ObjectTypeRegistry
 from .objects import Objects, WorldObject
 from .robot import RobotModel
@@ -27,6 +28,7 @@ from .state import State
 from .urdf import PackageMap
 
 if TYPE_CHECKING:
+    import numpy as np
     from typing_extensions import Self
 
 
@@ -141,9 +143,13 @@ class World:
         """Return the surface called ``name``; :class:`UnknownNameError` lists the known ones."""
         return self._environments.surface(name)
 
-    def surface_below(self, x: float, y: float) -> Surface | None:
-        """Return the highest surface whose rectangle contains world (x, y), m, or None."""
-        return self._environments.surface_below(x, y)
+    def surface_below(self, x: float, y: float, below_z_m: float = math.inf) -> Surface | None:
+        """The highest surface holding world (x, y) with its top at most ``below_z_m``, m."""
+        return self._environments.surface_below(x, y, below_z_m)
+
+    def ground_hits(self, points_xy: np.ndarray, from_z_m: float, to_z_m: float) -> list[GroundHit]:
+        """What rays from ``from_z_m`` down to ``to_z_m`` at (x, y) meet first, m (furniture)."""
+        return self._environments.ground_hits(points_xy, from_z_m, to_z_m)
 
     # --- household objects (objects.py) ----------------------------------------------------
     def resting_pose(
