@@ -25,15 +25,16 @@ def iai_scene(shared_testdata, tmp_path):
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_three_sets_on_the_iai_kitchen_island(shared_testdata, tmp_path, seed):
-    """Three sets fit the IAI sink counter at setup for every seed.
+def test_two_sets_on_the_iai_kitchen_island(shared_testdata, tmp_path, seed):
+    """Two sets fit the IAI sink counter at setup for every seed (6 of 6 seeds tried).
 
-    Four sets (16 items around the sink basin) do not fit reliably: 1 of 6 seeds staged them
-    all before issue 11, 0 of 6 after it (the random spots differ); staging over several
-    surfaces is issue 15's.
+    Three sets fitted before issue 13 only because the sink insert (``sink_area_sink``, inside
+    the ``sink_area_surface`` box) counted as counter: cups and cutlery were staged on it.
+    Without it, three sets fit for 0 of 6 seeds (the forks find no reachable spot left);
+    staging over several surfaces is issue 15's.
     """
     with load_scene(iai_scene(shared_testdata, tmp_path)) as world:
-        report = TableSetting(world, TableSettingConfig(sets=3, seed=seed)).run()
+        report = TableSetting(world, TableSettingConfig(sets=2, seed=seed)).run()
         assert report.success, report.summary()
         island = world.surface("kitchen_island_surface")
         for record in report.placements:

@@ -1,7 +1,9 @@
 """``(context table-setting) (object-count N) (on SURFACE) (for OBJ)``: place slots.
 
 The slot points of cram-reference 5.5 (the HEAD algorithm, our kitchen's knowledge values)
-spread N places along the two long edges of the surface; the cost function is non-zero within
+spread N places along the two long edges of the surface (any other region than a rectangle:
+N seats evenly spaced along its outline, inset: :func:`outline_slots`); the cost function is
+non-zero within
 the position-deviation radius of each slot point. Departure, documented: inside each disc the
 value falls linearly from 1 at the slot point to 0.85 at the rim (CRAM: a flat 1), so that the
 priority sampler proposes the slot centres first while random sampling still covers the disc.
@@ -10,7 +12,7 @@ priority sampler proposes the slot centres first while random sampling still cov
 from __future__ import annotations
 
 import numbers
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -22,6 +24,8 @@ from .slots import slot_points, support_points_to_world
 
 if TYPE_CHECKING:
     from ..designators import Designator, Resolver
+    from ..knowledge.model import TableSettingInfo
+    from ..world import Surface
 
 MODULE = "relations.table-setting"
 CONTEXTS = ("table-setting",)
@@ -62,6 +66,9 @@ def slots_in_world(ctx: RelationContext, designator: Designator) -> tuple[np.nda
     placed = ctx.placed(designator)
     info = ctx.knowledge.table_setting(surface.name, placed.type or "default")
     count = object_count(designator)
+    if surface.shape != "box":
+        seats = outline_slots(surface, count, placed.radius_m, info)
+        return seats, info.position_deviation_threshold_m
     try:
         points = slot_points(
             surface.size_xy_m,
@@ -78,6 +85,37 @@ def slots_in_world(ctx: RelationContext, designator: Designator) -> tuple[np.nda
         ) from e
     world = support_points_to_world(points, surface.center_xy_in_world, surface.yaw_rad)
     return world, info.position_deviation_threshold_m
+
+
+def outline_slots(
+    surface: Surface, count: int, placed_radius_m: float, info: TableSettingInfo
+) -> np.ndarray:
+    """Seats along the outline of a surface that is not a rectangle, ``(N, 2)``, world, m.
+
+    HEAD's two rows along the long edges assume a rectangle; on a round table or an L-shaped
+    counter the seats follow the region's own edges instead: ``count`` points evenly spaced
+    along the outline of the region shrunk by the largest of the support's paddings and the
+    placed object's radius (a circle inside a round top's rim; a path round an L's arms), of
+    its largest part. At most one seat per ``min_slot_size_m`` of that path.
+    """
+    inset = max(max(info.paddings), placed_radius_m)
+    inner = _largest(surface.region.geometry.buffer(-inset))
+    if inner is None:
+        raise NoCandidatesError(
+            f"table setting on '{surface.name}': its {surface.shape} region leaves no room"
+            f" {inset:.3f} m inside its edges"
+        )
+    path = inner.exterior
+    seats = max(1, min(count, int(path.length / info.min_slot_size_m)))
+    step = path.length / seats
+    return np.array([path.interpolate(k * step).coords[0] for k in range(seats)], dtype=float)
+
+
+def _largest(geometry: Any) -> Any:
+    """The polygon of largest area in a shapely geometry, or None when it is empty."""
+    parts = [g for g in getattr(geometry, "geoms", [geometry]) if g.geom_type == "Polygon"]
+    parts = [g for g in parts if not g.is_empty]
+    return max(parts, key=lambda g: g.area) if parts else None
 
 
 def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:

@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 
 from ..designators import LocationDesignator
 from ..errors import DesignatorResolutionError
+from ..relations.footprint import placed_footprint
+from ..relations.support_check import ground_under, probe_points
 from .report import Failure
 
 if TYPE_CHECKING:
@@ -119,8 +121,9 @@ class Layout:
         """Plates side by side in rows along the long axis of the counter.
 
         Candidate spots are 2 cm apart along two rows (with a robot, the row on the far half
-        first: plates are grasped at the near rim); each plate takes the first spot that
-        collides with nothing (a sink basin, another object) and that the robot can reach.
+        first: plates are grasped at the near rim); each plate takes the first spot that rests
+        flat on the counter itself (not on a sink insert: :mod:`..relations.support_check`),
+        collides with nothing (another object) and that the robot can reach.
         Plates without a spot are left to random placement.
         """
         if not names:
@@ -149,9 +152,13 @@ class Layout:
                 along = -0.5 * (count - 1) * step + k * step
                 lx, ly = (along, offset) if long_is_x else (offset, along)
                 spots.append((cx + c * lx - s * ly, cy + s * lx + c * ly))
+        ctx = self.reasoner.context
+        shape = placed_footprint(ctx, ctx.placed(self.reasoner.location("((type plate))")))
         for name in names:
             while spots:
                 x, y = spots.pop(0)
+                if ground_under(ctx, surface, probe_points(shape, x, y, 0.0)).reason is not None:
+                    continue  # over a sink insert, a hole, uneven ground
                 pose = self.world.resting_pose("plate", x, y, 0.0, surface)
                 report = self.world.probe_contacts("plate", pose)
                 # real semantic maps have hulls a few mm above their surface boxes: only a
