@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import threading
 
+import numpy as np
 import pytest
 
 from spatial_designators import DesignatorResolutionError, SpatialReasoner, describe
@@ -73,7 +74,12 @@ def test_poses_inside_furniture_are_rejected(world):
     try:
         r = SpatialReasoner(world)
         result = r.resolve("((near bottle-2) (for cup-1))", n=20)
-        assert result.rejections.get("collision", 0) > 0  # candidates inside the island
+        # the floor's room excludes the island up front: (-0.85, 1.5) is inside the island
+        # (x [-1.4675, -0.6675] m) and 0.23 m from the bottle, inside the near annulus
+        cm = r.costmap("((near bottle-2) (for cup-1))")
+        near = [f for f in cm.functions if f.name.startswith("near-")]
+        assert all(f.values(np.array([-0.85]), np.array([1.5]))[0] > 0.0 for f in near)
+        assert cm.value(-0.85, 1.5) == 0.0
         for p in result.solutions:
             world.add_object("cup-1", "cup", p.pose_in_world)
             try:  # at most 1 cm into any furniture

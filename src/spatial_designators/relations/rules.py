@@ -20,6 +20,7 @@ from ..typing import SamplerName
 from . import (
     rules_directional,
     rules_distance,
+    rules_floor,
     rules_on,
     rules_placed,
     rules_table_setting,
@@ -48,7 +49,14 @@ def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
     """Install the relation modules, validators and automatic sampler choice into ``resolver``."""
     rb = resolver.rule_base
     rb.add("\n".join(f"(relation-key {k})" for k in RELATION_KEYS), module="relations")
-    for module in (rules_on, rules_directional, rules_distance, rules_table_setting, rules_placed):
+    for module in (
+        rules_on,
+        rules_floor,
+        rules_directional,
+        rules_distance,
+        rules_table_setting,
+        rules_placed,
+    ):
         module.install(resolver, ctx)
     validators.install(resolver, ctx)
     resolver.costmaps.set_auto_sampler(choose_sampler)

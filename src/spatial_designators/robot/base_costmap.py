@@ -7,18 +7,23 @@ all in the world frame, metres:
   disc of radius ``r_min`` (score 6). Reach: ``r_max`` = ``in_reach_distance_m`` (1.0 m),
   ``r_min`` = ``reach_minimal_distance_m`` (0.2 m); see: ``r_max`` =
   ``visibility_costmap_size_m`` (3.0 m) and the same ``r_min``;
-* **free floor** (score 15): 1 where the base centre keeps ``padding_m`` from every piece of
-  furniture, else 0. The furniture footprint is the union of the (x, y) projections of the
-  environments' collision boxes that overlap the height band
+* **free floor** (score 15): 1 where the base centre lies in the robot's room and keeps
+  ``padding_m`` from every piece of furniture, else 0. The furniture footprint is the union
+  of the (x, y) projections of the environments' collision boxes that overlap the height band
   ``[FLOOR_CLEARANCE_M, obstacle_top_m]`` (the robot spec's; the floor itself does not
-  count), rasterised on the
-  costmap grid and dilated by ``padding_m``. The padding is the knowledge base's
+  count), rasterised on the costmap grid (:mod:`spatial_designators.world.floor`). The room
+  is the 4-connected free area holding the robot's current base (x, y), or, when the robot
+  stands on no free cell, the target's (x, y) snapped to the nearest free cell: walls are
+  furniture, so no base pose lies behind a wall. Cells outside the room count as furniture,
+  and the whole is dilated by ``padding_m``. The padding is the knowledge base's
   ``manipulation_padding_m`` for reach and ``costmap_padding_m`` for see (0.38 m both, CRAM's
   values; a robot spec's ``base_padding_m`` replaces them, TIAGo's 0.34 m): more than the PR2
   base's half width (0.334 m), less than its circumscribed radius (0.47 m), so the
   footprint's corners can still touch furniture at some yaws; the collision
-  validator checks the real footprint at the sampled yaw. The raster is the expensive part
-  (tens of ms at 1 cm): :class:`FloorOccupancy` computes it once per environment set, grid
+  validator checks the real footprint at the sampled yaw. The padding is the expensive part
+  (~30 ms at 1 cm over the built-in kitchen; the raster and its rooms take ~5 ms): a
+  :class:`~spatial_designators.world.floor.FloorPlan` computes the raster and its rooms once
+  per environment set and grid, :class:`FloorOccupancy` the padded function once per room
   and padding, and a costmap evaluates it only on its window (a slice);
 * **preference** (score 5): a gaussian centred on the target with variance
   ``PREFERENCE_VARIANCE_M2`` (0.5 m^2 on both axes: CRAM's ``2d-pose-covariance`` floor for a
@@ -35,31 +40,28 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from ..costmaps import (
     CostFunction,
     GaussianCost,
     Grid,
     LocationCostmap,
     PaddedOccupancyCost,
-    PolygonCost,
     RangeCost,
     Workspace,
     angle_to_point_generator,
     constant_height_generator,
 )
 from ..errors import NoCandidatesError
+from ..world.floor import FLOOR_CLEARANCE_M as FLOOR_CLEARANCE_M
+from ..world.floor import OBSTACLE_TOP_M as OBSTACLE_TOP_M
+from ..world.floor import FloorPlan, Room
+from ..world.floor import footprint_raster as footprint_raster
+from ..world.floor import furniture_boxes_xy as furniture_boxes_xy
 
 if TYPE_CHECKING:
     from ..knowledge.model import GlobalSettings
     from ..world import World
 
-FLOOR_CLEARANCE_M = 0.02
-"""Collision boxes whose top is at most this high (the floor, rugs) are not furniture, m."""
-OBSTACLE_TOP_M = 1.7
-"""Collision boxes whose bottom is above this (the PR2 with its torso up is ~1.65 m tall) are
-not in the robot's way, m."""
 PREFERENCE_VARIANCE_M2 = 0.5
 """Variance of the base-pose gaussian on each axis, m^2 (CRAM: 2d-pose-covariance's floor)."""
 
@@ -130,106 +132,69 @@ def goals_ring(
     return BaseRing(centre_xy_m, max_m, min_m, padding)
 
 
-def furniture_boxes_xy(world: World, obstacle_top_m: float = OBSTACLE_TOP_M) -> list[np.ndarray]:
-    """The (x, y) corners ``(8, 2)`` of every environment collision box in the robot's way.
-
-    A box counts when its vertical extent overlaps ``[FLOOR_CLEARANCE_M, obstacle_top_m]``
-    (m; the robot spec's ``obstacle_top_m``, the PR2's 1.7 m by default).
-    """
-    out: list[np.ndarray] = []
-    for env_name in world.environments:
-        env = world.environment(env_name)
-        for link_name, link in env.links.items():
-            if not link.collisions:
-                continue
-            for box in env.link_boxes(link_name):
-                corners = box.corners()
-                if corners[:, 2].max() <= FLOOR_CLEARANCE_M:
-                    continue
-                if corners[:, 2].min() >= obstacle_top_m:
-                    continue
-                out.append(corners[:, :2])
-    return out
-
-
-def _convex_hull(points: np.ndarray) -> np.ndarray:
-    """The convex hull (counter-clockwise, Andrew's monotone chain) of ``(N, 2)`` points."""
-    pts = sorted({(round(float(x), 9), round(float(y), 9)) for x, y in points})
-    if len(pts) < 3:
-        return np.asarray(pts, dtype=float)
-
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower: list[tuple[float, float]] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple[float, float]] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return np.asarray(lower[:-1] + upper[:-1], dtype=float)
-
-
-def footprint_raster(
-    world: World, grid: Grid, obstacle_top_m: float = OBSTACLE_TOP_M
-) -> np.ndarray:
-    """The furniture footprint on ``grid``: bool ``grid.shape``, True where a cell is covered.
-
-    Each box's footprint is the convex hull of its corners' (x, y), rasterised on the cells of
-    its bounding window only (cell centres inside the hull count).
-    """
-    occupied = np.zeros(grid.shape, dtype=bool)
-    for corners in furniture_boxes_xy(world, obstacle_top_m):
-        hull = _convex_hull(corners)
-        if len(hull) < 3:
-            continue
-        fn = PolygonCost.from_sequence(hull, name="furniture")
-        bounds = fn.bounds()
-        if bounds is None:  # a polygon is always bounded; kept for the type checker
-            continue
-        window = grid.window(*bounds)
-        if window.size == 0:
-            continue
-        occupied[grid.slices_of(window)] |= fn.evaluate(window) > 0.0
-    return occupied
-
-
 class FloorOccupancy:
-    """The cached free-floor cost functions of one world (one raster per grid and padding).
+    """The cached free-floor cost functions of one world (one per grid, padding and room).
 
-    The key is the world's environment names, the grid (origin, resolution, shape) and the
-    padding: objects are not furniture, so moving them keeps the cache valid; adding an
-    environment makes a new entry.
+    The rasters and rooms come from a :class:`~spatial_designators.world.floor.FloorPlan`
+    (keyed by the environments, the grid and the height band: objects are not furniture, so
+    moving them keeps the cache valid; adding an environment makes a new entry); the padded
+    cost functions are cached here per room and padding.
+
+    Not locked: the robot plug-in calls it under the reasoner's world lock; direct callers
+    in several threads may both build a missing entry (the same value; the floor plan itself
+    is locked).
+
+    Attributes:
+        plan: The world's furniture rasters and rooms.
     """
 
-    def __init__(self, world: World) -> None:
+    def __init__(self, world: World, plan: FloorPlan | None = None) -> None:
         self._world = world
+        self.plan = FloorPlan(world) if plan is None else plan
         self._cache: dict[tuple[object, ...], PaddedOccupancyCost] = {}
 
-    def free_floor(
-        self, grid: Grid, padding_m: float, obstacle_top_m: float = OBSTACLE_TOP_M
-    ) -> PaddedOccupancyCost:
-        """1 on the floor cells whose centre keeps ``padding_m`` (m) from furniture, else 0.
+    def room(
+        self,
+        grid: Grid,
+        target_xy_m: tuple[float, float] | None = None,
+        obstacle_top_m: float = OBSTACLE_TOP_M,
+    ) -> Room:
+        """The room a base pose must lie in, on ``grid``.
 
-        Furniture is what overlaps the height band up to ``obstacle_top_m`` (m).
+        Seeded at the robot's base (x, y) (m) when the world has a robot standing on a free
+        cell; otherwise at ``target_xy_m`` (m), snapped to the nearest free cell (within
+        :data:`~spatial_designators.world.floor.MAX_SNAP_M`); with neither, every free cell.
         """
-        key = (
-            self._world.environments,
-            grid.origin_xy_m,
-            grid.resolution_m,
-            grid.shape,
-            float(padding_m),
-            float(obstacle_top_m),
-        )
+        seeds: list[tuple[float, float]] = []
+        if self._world.robot is not None:
+            x, y, _yaw = self._world.robot_base
+            if self.plan.is_free(grid, x, y, obstacle_top_m):
+                seeds.append((x, y))
+        if not seeds and target_xy_m is not None:
+            seeds.append((float(target_xy_m[0]), float(target_xy_m[1])))
+        return self.plan.room(grid, seeds, obstacle_top_m)
+
+    def free_floor(
+        self,
+        grid: Grid,
+        padding_m: float,
+        obstacle_top_m: float = OBSTACLE_TOP_M,
+        target_xy_m: tuple[float, float] | None = None,
+    ) -> PaddedOccupancyCost:
+        """1 on the room's cells that keep ``padding_m`` (m) from furniture, else 0.
+
+        The room is :meth:`room` (seeded at the robot, else at ``target_xy_m``, m). Furniture
+        is what overlaps the height band up to ``obstacle_top_m`` (m). The cells outside the
+        room count as furniture, so no base pose lies behind a wall (those cells lie behind
+        walls, whose own padding reaches farther into the room).
+        """
+        room = self.room(grid, target_xy_m, obstacle_top_m)
+        key = (room, float(padding_m))
         fn = self._cache.get(key)
         if fn is None:
-            raster = footprint_raster(self._world, grid, obstacle_top_m)
+            occupied = self.plan.occupied(grid, obstacle_top_m) | ~room.mask
             fn = PaddedOccupancyCost(
-                raster,
+                occupied,
                 grid,
                 float(padding_m),
                 invert=True,
@@ -279,7 +244,7 @@ def base_functions(
     return (
         outer,
         inner,
-        occupancy.free_floor(grid, ring.padding_m, obstacle_top_m),
+        occupancy.free_floor(grid, ring.padding_m, obstacle_top_m, ring.centre_xy_m),
         preference_function(ring.centre_xy_m),
     )
 
