@@ -2,8 +2,11 @@
 
 Prints one JSON object of medians (ms): each thesis designator's first solution on an
 empty island (only the reference plate), and 3 forks + 3 knives placed one after another
-around one plate with priority sampling (the thesis's Figure 11.1). Run:
-``python bench/resolve.py``.
+around one plate with priority sampling (the thesis's Figure 11.1), and the same kind of
+designators on furniture that is not one rectangle (issue 13: ``tests/data/issue13/``): a
+4-seat table setting on a round table (a cylinder top) and on an L-shaped counter (two boxes in
+one link), and a mug left of a cup on a shelf's lowest board, each with its ratio to the
+rectangular ``plate_ms`` of the same run (goal <= 1.5). Run: ``python bench/resolve.py``.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import json
 import statistics
 import time
+from pathlib import Path
 
 from spatial_designators import SpatialReasoner
 from spatial_designators.outputs import native_output_to_stderr
@@ -24,6 +28,25 @@ DESIGNATORS = {
     "fork": f"((left-of plate-1) (near plate-1) (for fork-1) (on {ISLAND}))",
     "knife": f"((right-of plate-1) (near plate-1) (for knife-1) (on {ISLAND}))",
     "far": f"((right-of plate-1) (far-from plate-1) (for plate-2) (on {ISLAND}))",
+}
+SCENES = Path(__file__).resolve().parent.parent / "tests" / "data" / "issue13"
+#: key -> (scene file, the reference cup's position and surface or None, designator)
+FURNITURE = {
+    "round_table": (
+        "round_table.urdf",
+        None,
+        "((on round_table_surface) (context table-setting) (object-count 4) (for plate-2))",
+    ),
+    "l_counter": (
+        "l_counter.urdf",
+        None,
+        "((on l_counter_surface) (context table-setting) (object-count 4) (for plate-2))",
+    ),
+    "shelf_level": (
+        "shelf.urdf",
+        ([-0.08, 0.1], "shelf_1_surface"),
+        "((left-of cup-1) (near cup-1) (for mug-1))",
+    ),
 }
 REPEATS = 60
 WARMUP = 5
@@ -70,7 +93,19 @@ def main() -> None:
     out["six_cutlery_ms"] = round(median_ms(six_cutlery, repeats=20), 3)
     out["six_cutlery_candidates"] = statistics.median(candidates)
     world.restore(snapshot)
+    for key, (scene_file, cup, description) in FURNITURE.items():
+        scene: dict[str, object] = {"environment": str(SCENES / scene_file)}
+        if cup is not None:
+            position, surface = cup
+            scene["objects"] = [
+                {"name": "cup-1", "type": "cup", "position": position, "surface": surface}
+            ]
+        with load_scene(scene, visual_shapes=False) as furniture:
+            r = SpatialReasoner(furniture, seed=0)
+            out[f"{key}_ms"] = round(median_ms(lambda r=r, d=description: r.resolve(d)), 3)
+        out[f"{key}_ratio"] = round(out[f"{key}_ms"] / out["plate_ms"], 3)
     out["targets_ms"] = {"each_designator": 5.0, "six_cutlery": 50.0}
+    out["targets_ratio"] = {"round_table": 1.5, "l_counter": 1.5, "shelf_level": 1.5}
     out["resolution_m"] = reasoner.knowledge.settings.costmap_resolution_m
     world.close()
     print(json.dumps(out))
