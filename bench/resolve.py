@@ -3,10 +3,12 @@
 Prints one JSON object of medians (ms): each thesis designator's first solution on an
 empty island (only the reference plate), and 3 forks + 3 knives placed one after another
 around one plate with priority sampling (the thesis's Figure 11.1), and the same kind of
-designators on furniture that is not one rectangle (issue 13: ``tests/data/issue13/``): a
-4-seat table setting on a round table (a cylinder top) and on an L-shaped counter (two boxes in
-one link), and a mug left of a cup on a shelf's lowest board, each with its ratio to the
-rectangular ``plate_ms`` of the same run (goal <= 1.5). Run: ``python bench/resolve.py``.
+designators on furniture that is not one rectangle (issue 13: ``tests/data/issue13/``): the
+``plate`` designator (a 4-seat table setting) on a round table (a cylinder top), on an L-shaped
+counter (two boxes in one link) and on a shelf's lowest board (under two more), each with its
+ratio to the rectangular ``plate_ms`` of the same run (goal <= 1.5); and a mug left of a cup on
+that lowest board (``shelf_relation_ms``) with its ratio to the same designator on the island
+(``island_relation_ms``). Run: ``python bench/resolve.py``.
 """
 
 from __future__ import annotations
@@ -44,10 +46,17 @@ FURNITURE = {
     ),
     "shelf_level": (
         "shelf.urdf",
+        None,
+        "((on shelf_1_surface) (context table-setting) (object-count 4) (for plate-2))",
+    ),
+    "shelf_relation": (
+        "shelf.urdf",
         ([-0.08, 0.1], "shelf_1_surface"),
         "((left-of cup-1) (near cup-1) (for mug-1))",
     ),
 }
+#: The shelf relation's rectangular twin: the same designator around a cup on the island.
+ISLAND_RELATION = "((left-of cup-1) (near cup-1) (for mug-1))"
 REPEATS = 60
 WARMUP = 5
 
@@ -103,9 +112,26 @@ def main() -> None:
         with load_scene(scene, visual_shapes=False) as furniture:
             r = SpatialReasoner(furniture, seed=0)
             out[f"{key}_ms"] = round(median_ms(lambda r=r, d=description: r.resolve(d)), 3)
-        out[f"{key}_ratio"] = round(out[f"{key}_ms"] / out["plate_ms"], 3)
+        if key != "shelf_relation":
+            out[f"{key}_ratio"] = round(out[f"{key}_ms"] / out["plate_ms"], 3)
+    island = load_scene(
+        {
+            "environment": "kitchen",
+            "objects": [{"name": "cup-1", "type": "cup", "position": [-1.0, 1.5]}],
+        },
+        visual_shapes=False,
+    )
+    with island:
+        r = SpatialReasoner(island, seed=0)
+        out["island_relation_ms"] = round(median_ms(lambda: r.resolve(ISLAND_RELATION)), 3)
+    out["shelf_relation_ratio"] = round(out["shelf_relation_ms"] / out["island_relation_ms"], 3)
     out["targets_ms"] = {"each_designator": 5.0, "six_cutlery": 50.0}
-    out["targets_ratio"] = {"round_table": 1.5, "l_counter": 1.5, "shelf_level": 1.5}
+    out["targets_ratio"] = {
+        "round_table": 1.5,
+        "l_counter": 1.5,
+        "shelf_level": 1.5,
+        "shelf_relation": 1.5,
+    }
     out["resolution_m"] = reasoner.knowledge.settings.costmap_resolution_m
     world.close()
     print(json.dumps(out))

@@ -28,6 +28,7 @@ from .properties import single
 from .sizes import object_size
 
 if TYPE_CHECKING:
+    from ..costmaps import PolygonCost
     from ..designators import Designator
     from ..pose import Pose
     from ..world import Surface, World
@@ -130,6 +131,9 @@ class RelationContext:
         #: single-key writes are atomic, so threads sharing the context at worst compute an
         #: entry twice.
         self.ground_cache: dict[tuple[str, tuple[str, ...]], bool] = {}
+        #: The ``(on S)`` cost function of a region that is not a rectangle, per surface,
+        #: placed type and yaws (:func:`.rules_on.footprint`).
+        self.region_costs: dict[tuple[object, ...], PolygonCost] = {}
 
     # --- surfaces ----------------------------------------------------------------------------
 

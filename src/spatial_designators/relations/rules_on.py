@@ -47,6 +47,8 @@ MODULE = "relations.on"
 #: HEAD's "side-generator".
 FOOTPRINT_SCORE = 3.0
 SIDE_SCORE = 5.0
+#: Eroded regions (and their rasters) a context keeps, one per surface, type and yaws.
+REGION_COSTS_KEPT = 256
 
 RULES = """
 (<- (desig-costmap ?d ?cm)
@@ -91,12 +93,22 @@ def footprint(
     shape = placed_footprint(ctx, placed)
     yaws = placed_yaws(ctx, designator, surface)
     if surface.shape != "box":
-        allowed = allowed_frame_region(surface, shape, yaws)
-        if allowed.area_m2 <= 0.0:
-            raise _too_small(surface, placed, shape)
-        return PolygonCost.from_rings(
-            allowed.rings_xy(), name=f"on-{surface.name}", score=FOOTPRINT_SCORE
-        )
+        # the erosion and its raster are the same for every designator placing this type at
+        # these yaws: kept on the context (a dict; a race at worst computes one twice)
+        key: tuple[object, ...] = (ctx.world.environments, surface.name, placed.type)
+        key += (placed.extents_xy_m, *(round(y, 9) for y in yaws))
+        cost = ctx.region_costs.get(key)
+        if cost is None:
+            allowed = allowed_frame_region(surface, shape, yaws)
+            if allowed.area_m2 <= 0.0:
+                raise _too_small(surface, placed, shape)
+            cost = PolygonCost.from_rings(
+                allowed.rings_xy(), name=f"on-{surface.name}", score=FOOTPRINT_SCORE
+            )
+            if len(ctx.region_costs) >= REGION_COSTS_KEPT:
+                ctx.region_costs.clear()
+            ctx.region_costs[key] = cost
+        return cost
     box = allowed_frame_box(surface, shape, yaws)
     if box.empty:
         raise _too_small(surface, placed, shape)

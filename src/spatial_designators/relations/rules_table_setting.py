@@ -127,6 +127,8 @@ def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:
     px, py = points[:, 0], points[:, 1]
 
     def values(x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        if x_m.ndim == 2 and y_m.ndim == 2 and x_m.shape[0] == 1 and y_m.shape[1] == 1:
+            return _slot_block(x_m[0], y_m[:, 0], px, py, radius)
         best = None
         for sx, sy in zip(px, py, strict=True):
             d = np.sqrt((x_m - sx) ** 2 + (y_m - sy) ** 2)
@@ -140,6 +142,29 @@ def slots(ctx: RelationContext, designator: Designator) -> FunctionCost:
     return FunctionCost(
         f"table-setting-{designator.get('on')}", SLOT_SCORE, values, bounds_xy_m=bounds
     )
+
+
+def _slot_block(
+    xs: np.ndarray, ys: np.ndarray, px: np.ndarray, py: np.ndarray, radius: float
+) -> np.ndarray:
+    """The slot field on the grid ``ys x xs`` (cell centres, m), each disc on its own block.
+
+    Seats spread round a table make the function's window the whole table; evaluating each
+    disc only on the cells of its bounding square costs a fraction (4 seats on a 2 m L: 0.7 ms
+    on the whole window).
+    """
+    out = np.zeros((len(ys), len(xs)), dtype=np.result_type(xs, ys, np.float32))
+    for sx, sy in zip(px, py, strict=True):
+        c0 = int(np.searchsorted(xs, sx - radius, side="left"))
+        c1 = int(np.searchsorted(xs, sx + radius, side="right"))
+        r0 = int(np.searchsorted(ys, sy - radius, side="left"))
+        r1 = int(np.searchsorted(ys, sy + radius, side="right"))
+        if c1 <= c0 or r1 <= r0:
+            continue
+        d = np.sqrt((xs[None, c0:c1] - sx) ** 2 + (ys[r0:r1, None] - sy) ** 2)
+        v = np.where(d <= radius, 1.0 - RIM_DROP * d / radius, 0.0)
+        np.maximum(out[r0:r1, c0:c1], v, out=out[r0:r1, c0:c1])
+    return out
 
 
 def install(resolver: Resolver, ctx: RelationContext) -> None:

@@ -11,8 +11,9 @@ surface's region (a semantic map's surface box may cover a sink insert or a stov
   insert) or nothing (a sink basin, a hole) rejects the pose;
 * the heights met must agree within :data:`FLAT_TOLERANCE_M` (5 mm): the object rests flat.
 
-The resting height is the highest of those heights (never below the surface top), so an
-object stands on the real top, not inside a hull a few millimetres above the surface box.
+The resting height is the highest of those heights, so an object stands on the real top: not
+inside a hull a few millimetres above the surface box, not in the air over the lower box of a
+union whose tops differ by a few millimetres.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..world.environments import GROUND_SNAP_M
 from .footprint import Footprint, footprint_in_world
 
 if TYPE_CHECKING:
@@ -38,8 +40,8 @@ FLAT_TOLERANCE_M = 0.005
 INSET_M = 0.002
 """Probe points lie this far inside the footprint's outline, m (a ray on the very edge of a
 footprint may miss the edge of the surface it rests on)."""
-SAME_HEIGHT_M = 1e-4
-"""Ground within this of the surface top counts as the surface top itself, m."""
+OVERLAP_M = 1e-6
+"""Bounding boxes that touch (up to this much) do not overlap, m."""
 RIM_PROBES = 8
 """Probe points on a footprint's outline."""
 SLACK_M = 5e-4
@@ -52,8 +54,8 @@ class Ground:
 
     Attributes:
         reason: Why the placement is invalid, or None when it rests flat on the surface.
-        top_z_m: The highest height met under the footprint (the surface top when none is
-            higher), m.
+        top_z_m: The highest height met under the footprint (the surface top when no ray is
+            needed), m.
     """
 
     reason: str | None
@@ -105,7 +107,8 @@ def footprint_inside(
 def needs_rays(ctx: RelationContext, surface: Surface) -> bool:
     """Whether anything but the surface itself could be met under a footprint on it.
 
-    False for a box surface (flat by construction) when no other environment link's bounding
+    False for a flat surface (one box or disc, boxes with equal tops: the region's ``flat``)
+    when no other environment link's bounding
     box over the region's bounding box reaches above the surface top (and below the rays'
     start): a ray inside the region then meets the surface box's top first, so the ground under
     any footprint inside the region is the surface top, and no ray is cast (the cabinet under
@@ -115,14 +118,14 @@ def needs_rays(ctx: RelationContext, surface: Surface) -> bool:
     cached = ctx.ground_cache.get(key)
     if cached is not None:
         return cached
-    answer = surface.shape != "box" or _links_in_band(ctx, surface)
+    answer = not surface.region.flat or _links_in_band(ctx, surface)
     ctx.ground_cache[key] = answer
     return answer
 
 
 def _links_in_band(ctx: RelationContext, surface: Surface) -> bool:
     x0, y0, x1, y1 = surface.region.geometry.bounds
-    low, high = surface.top_z_m + SAME_HEIGHT_M, surface.top_z_m + RAY_ABOVE_M
+    low, high = surface.top_z_m + GROUND_SNAP_M, surface.top_z_m + RAY_ABOVE_M
     for env_name in ctx.world.environments:
         env = ctx.world.environment(env_name)
         for link_name, link in env.links.items():
@@ -130,11 +133,11 @@ def _links_in_band(ctx: RelationContext, surface: Surface) -> bool:
                 continue
             for box in env.link_boxes(link_name):
                 a = box.aabb()
-                if (
-                    a.min_m[0] < x1
-                    and a.max_m[0] > x0
-                    and a.min_m[1] < y1
-                    and a.max_m[1] > y0
+                if (  # overlapping by more than round-off (a panel beside a board)
+                    a.min_m[0] < x1 - OVERLAP_M
+                    and a.max_m[0] > x0 + OVERLAP_M
+                    and a.min_m[1] < y1 - OVERLAP_M
+                    and a.max_m[1] > y0 + OVERLAP_M
                     and a.min_m[2] < high
                     and a.max_m[2] > low
                 ):
@@ -159,10 +162,10 @@ def ground_under(ctx: RelationContext, surface: Surface, points_xy: np.ndarray) 
             return Ground(f"rests on {hit.link}, not a surface", top)
         heights.append(hit.z_m)
     spread = max(heights) - min(heights)
-    highest = max(max(heights), top)
+    highest = max(heights)  # may be below the top: the lower box of a union
     if spread > FLAT_TOLERANCE_M:
         return Ground(
             f"not flat on {surface.name}: heights under it differ by {1000 * spread:.1f} mm",
             highest,
         )
-    return Ground(None, top if highest - top <= SAME_HEIGHT_M else highest)
+    return Ground(None, top if abs(highest - top) <= GROUND_SNAP_M else highest)

@@ -34,6 +34,13 @@ from .urdf import PackageMap
 RAY_RECASTS = 4
 
 
+GROUND_BAND_M = 0.05
+"""Rays for an object's resting height start and end this far above and below the top, m."""
+GROUND_SNAP_M = 0.0015
+"""Ground this close to a surface's top is the top itself, m: pybullet's rays meet a mesh's
+collision shape up to its 1 mm margin above the mesh."""
+
+
 @dataclass(frozen=True)
 class GroundHit:
     """What a vertical ray meets first among the environments' links.
@@ -140,6 +147,20 @@ class Environments:
             h if h is not None else GroundHit(pts[i, 0], pts[i, 1], None, None, None)
             for i, h in enumerate(found)
         ]
+
+    def ground_top(self, surface: Surface, points_xy_in_world: np.ndarray) -> float:
+        """The height an object with these footprint points rests at on ``surface``, m.
+
+        The highest environment geometry the rays at the points meet within
+        :data:`GROUND_BAND_M` of the surface top (a union of tops at several heights, a mesh
+        top, a cabinet mesh over its surface box), or the surface top when they meet nothing
+        there; within :data:`GROUND_SNAP_M` of the top, the top itself.
+        """
+        top = surface.top_z_m
+        hits = self.ground_hits(points_xy_in_world, top + GROUND_BAND_M, top - GROUND_BAND_M)
+        heights = [h.z_m for h in hits if h.z_m is not None]
+        highest = max(heights) if heights else top
+        return top if abs(highest - top) <= GROUND_SNAP_M else highest
 
     @synchronized
     def get(self, name: str) -> SemanticMap:

@@ -93,8 +93,14 @@ class Objects:
             surface = self._environments.surface(surface)
         elif surface is None:
             surface = self._environments.surface_below(x, y)
-        top = FLOOR_Z_M if surface is None else surface.top_z_m
         orientation = Pose.from_xyz_yaw(0.0, 0.0, 0.0, yaw).orientation
+        if surface is None:
+            top = FLOOR_Z_M
+        elif surface.region.flat:  # one box or disc, boxes with equal tops
+            top = surface.top_z_m
+        else:  # the real top under the footprint: a union of boxes may differ in height
+            hull = transform_points(Pose((x, y, 0.0), orientation), shape.points_in_object)
+            top = self._environments.ground_top(surface, hull[:, :2])
         z = top - lowest_z(shape.points_in_object, orientation)
         return Pose((x, y, z), orientation)
 

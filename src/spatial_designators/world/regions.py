@@ -66,7 +66,9 @@ class SurfaceRegion:
     Attributes:
         geometry: A shapely ``Polygon`` or ``MultiPolygon``, exterior rings counter-clockwise.
         kind: ``"box"``, ``"disc"``, ``"union"`` or ``"mesh"`` (see the module docstring).
-        top_z_m: Height of the region in the world, m.
+        top_z_m: Height of the region in the world (its highest part), m.
+        flat: Whether the whole region lies at ``top_z_m`` (0.1 mm): one box or disc, boxes
+            with equal tops; not a mesh top, not a union of tops at several heights.
 
     Immutable and safe to share between threads (shapely geometries are read-only).
     """
@@ -74,6 +76,7 @@ class SurfaceRegion:
     geometry: Any
     kind: SurfaceShape
     top_z_m: float
+    flat: bool = True
     _tolerant: Any = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -198,12 +201,42 @@ def _mesh_top(path: Any, scale: Sequence[float], pose_in_world: Pose) -> tuple[A
     if len(faces) == 0:
         return None
     top = float(faces[:, :, 2].max())
-    band = faces[faces[:, :, 2].min(axis=1) >= top - SURFACE_BAND_M]
-    polygons = shapely.polygons(band[:, :, :2])
-    union = shapely.union_all(polygons[shapely.area(polygons) > 0.0])
+    band = faces[faces[:, :, 2].min(axis=1) >= top - SURFACE_BAND_M][:, :, :2]
+    union = _triangles_area(band)
     if union.is_empty:
         return None
     return union.simplify(SIMPLIFY_M), top
+
+
+def _triangles_area(triangles_xy: np.ndarray) -> Any:
+    """The area ``(T, 3, 2)`` triangles cover, m.
+
+    A mesh top is a patch of triangles sharing edges: its outline (and its holes' outlines)
+    are the edges only one triangle has, and ``build_area`` turns them into polygons with
+    holes in linear time (a 300,000-triangle top: 3.4 s as a union of triangles). When the
+    triangles overlap (two layers in the band) the patch's area disagrees with the sum of the
+    triangles' and the union is taken instead.
+    """
+    a, b, c = triangles_xy[:, 0], triangles_xy[:, 1], triangles_xy[:, 2]
+    areas = 0.5 * np.abs(
+        (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    )
+    tris = triangles_xy[areas > 0.0]
+    total = float(areas.sum())
+    if len(tris) == 0:
+        return Polygon()
+    edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])  # (3T, 2, 2)
+    edges = np.round(edges, 9)
+    flip = (edges[:, 0, 0] > edges[:, 1, 0]) | (
+        (edges[:, 0, 0] == edges[:, 1, 0]) & (edges[:, 0, 1] > edges[:, 1, 1])
+    )
+    edges[flip] = edges[flip][:, ::-1]
+    unique, counts = np.unique(edges.reshape(-1, 4), axis=0, return_counts=True)
+    outline = unique[counts == 1].reshape(-1, 2, 2)
+    patch = shapely.build_area(shapely.multilinestrings(outline)) if len(outline) else Polygon()
+    if abs(float(patch.area) - total) <= 1e-6 + 1e-3 * total:
+        return patch
+    return shapely.union_all(shapely.polygons(tris))
 
 
 def element_top(geometry: Geometry, pose_in_world: Pose) -> tuple[Any, float] | None:
@@ -256,7 +289,8 @@ def link_region(link_pose_in_world: Pose, collisions: Iterable[Geometry]) -> Sur
         grown = [r.buffer(WELD_M, join_style="mitre") for _, r in kept]
         geometry = shapely.union_all(grown).buffer(-WELD_M, join_style="mitre")
         geometry = geometry.simplify(SIMPLIFY_M)
-    region = SurfaceRegion(geometry, kind, top)
+    flat = kind != "mesh" and all(t >= top - 1e-4 for _, _, t in tops if t >= top - SURFACE_BAND_M)
+    region = SurfaceRegion(geometry, kind, top, flat)
     return None if region.geometry.is_empty else region
 
 

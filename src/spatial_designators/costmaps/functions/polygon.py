@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import KW_ONLY, dataclass
+from dataclasses import KW_ONLY, dataclass, field
 from functools import cached_property
 from typing import ClassVar
 
@@ -14,6 +14,9 @@ from ...typing import Bounds
 from ..grid import Grid
 from ..workspace import Workspace
 from .base import CostFunction
+
+MASKS_KEPT = 8
+"""Grids whose mask a :class:`PolygonCost` keeps (a costmap asks for one or two windows)."""
 
 
 @dataclass(frozen=True)
@@ -40,6 +43,9 @@ class PolygonCost(CostFunction):
     invert: bool = False
     _: KW_ONLY
     extra_rings_xy_m: tuple[tuple[tuple[float, float], ...], ...] = ()
+    _masks: dict[tuple[object, ...], tuple[int, int, np.ndarray]] = field(
+        default_factory=dict, init=False, compare=False, repr=False
+    )
     name: str = ""
     score: float = 3.0
     _cheap: ClassVar[bool] = True
@@ -141,7 +147,34 @@ class PolygonCost(CostFunction):
         return (odd != self.invert).astype(float)
 
     def multiply_into(self, grid: Grid, out: np.ndarray, work: Workspace) -> None:
-        """Zero the cells outside (inside, when inverted) the polygon."""
+        """Zero the cells outside (inside, when inverted) the polygon.
+
+        The mask of the last :data:`MASKS_KEPT` grids is kept: a region's function is asked for
+        the same window by every designator on its surface (0.4 ms for a 64-sided region).
+        """
+        key = (grid.origin_xy_m, grid.resolution_m, grid.shape)
+        found = self._masks.get(key)
+        if found is None:
+            found = self._mask(grid)
+            if len(self._masks) >= MASKS_KEPT:
+                self._masks.clear()
+            self._masks[key] = found
+        r0, r1, inside = found
+        if r1 <= r0:
+            if not self.invert:
+                out[...] = 0.0
+            return
+        if not self.invert:
+            out[:r0] = 0.0
+            out[r1:] = 0.0
+        band = out[r0:r1]
+        np.multiply(band, inside, out=band)
+
+    def _mask(self, grid: Grid) -> tuple[int, int, np.ndarray]:
+        """``(r0, r1, inside)``: the rows the polygon spans and its cells on them (read-only).
+
+        With ``invert``, ``inside`` is the complement on those rows (rows outside stay 1).
+        """
         t = np.sort(self._crossings(grid.ys), axis=1)  # (rows, edges), inf last
         n = grid.cols
         # First column whose centre is >= t (searching the centre vector itself).
@@ -149,13 +182,10 @@ class PolygonCost(CostFunction):
         pairs = first.shape[1] // 2
         live = np.flatnonzero(first[:, 0] < n) if pairs else np.empty(0, np.intp)
         if live.size == 0:
-            if not self.invert:
-                out[...] = 0.0
-            return
+            return 0, 0, np.zeros((0, n), dtype=bool)
         r0, r1 = int(live[0]), int(live[-1]) + 1
-        band = out[r0:r1]
         index = np.arange(n, dtype=np.intp)[None, :]
-        inside = np.zeros(band.shape, dtype=bool)
+        inside = np.zeros((r1 - r0, n), dtype=bool)
         for k in range(pairs):
             a, b = first[r0:r1, 2 * k, None], first[r0:r1, 2 * k + 1, None]
             if np.all(a >= b):
@@ -163,7 +193,5 @@ class PolygonCost(CostFunction):
             inside |= (index >= a) & (index < b)
         if self.invert:
             np.logical_not(inside, out=inside)
-        else:
-            out[:r0] = 0.0
-            out[r1:] = 0.0
-        np.multiply(band, inside, out=band)
+        inside.setflags(write=False)
+        return r0, r1, inside
