@@ -28,7 +28,9 @@ from .knowledge import Knowledge, install_knowledge, knowledge_for_world
 from .plugins import PluginContext, ReasonerPlugin, check_plugins, default_plugins
 from .pose import Pose
 from .relations.context import RelationContext
-from .relations.rules import install_relation_rules
+from .relations.contract import Relation
+from .relations.describe import Described, describe
+from .relations.rules import install_relation, install_relation_rules
 from .typing import CostmapExtent
 
 if TYPE_CHECKING:
@@ -359,6 +361,28 @@ class SpatialReasoner:
             stats.candidates if stats else 0,
             dict(stats.rejections) if stats else {},
             time.perf_counter() - start,
+        )
+
+    def register_relation(self, relation: Relation) -> None:
+        """Add a relation (:class:`~.relations.contract.Relation`) to this reasoner.
+
+        Designators may use its key at once, and :meth:`describe` reports it.
+        """
+        install_relation(self.resolver, self.context, relation)
+
+    def describe(self, a: str, b: str, *more: str, viewpoint: object = None) -> Described:
+        """The relations that hold for ``a`` relative to ``b`` (and ``more``).
+
+        This reasoner's relations, custom ones too; see :func:`~.relations.describe.describe`.
+        """
+        return describe(
+            self.world,
+            a,
+            b,
+            *more,
+            knowledge=self.knowledge,
+            viewpoint=viewpoint,
+            relations=self.context.relations,
         )
 
     def costmap(self, description: DescriptionLike | LocationDesignator) -> LocationCostmap:

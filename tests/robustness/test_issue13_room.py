@@ -16,6 +16,7 @@ the room").
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -91,15 +92,18 @@ def test_the_near_ring_behind_the_plate_starts_beyond_the_wall():
 def test_cups_near_a_plate_on_the_floor_by_a_wall_stay_in_the_room(room_world, relation):
     """Every cup is inside the walls (its whole disc) and rests on the floor."""
     reasoner = SpatialReasoner(room_world, seed=0)
-    result = reasoner.resolve(f"(({relation} plate-1) (near plate-1) (for cup-1))", n=20)
-    assert len(result.solutions) == 20
+    # 10 each: "behind" points at the wall, and since issue 14 it holds only within 60 deg of
+    # its axis, which leaves 12 distinct cells in the room there
+    result = reasoner.resolve(f"(({relation} plate-1) (near plate-1) (for cup-1))", n=10)
+    assert len(result.solutions) == 10
     for placement in result.solutions:
         x, y, z = placement.pose_in_world.position
         assert inside_room(x, y, CUP_RADIUS_M), (relation, x, y)
         assert z == pytest.approx(CUP_HALF_HEIGHT_M, abs=0.005), (relation, z)
         dx, dy = x - PLATE_XY[0], y - PLATE_XY[1]
         ux, uy = DIRECTIONS[relation]
-        assert dx * ux + dy * uy > 0.0, (relation, x, y)  # on the relation's side of the plate
+        # on the relation's side of the plate, within 60 deg of its axis
+        assert dx * ux + dy * uy >= 0.5 * math.hypot(dx, dy) - 1e-9, (relation, x, y)
 
 
 def test_the_room_function_is_zero_behind_the_wall(room_world):

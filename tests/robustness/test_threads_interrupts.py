@@ -37,7 +37,9 @@ DESIGNATORS = (
     "((right-of plate-1) (near plate-1) (for fork-1) (reachable-by pr2))",
     "((left-of plate-1) (near plate-1) (for fork-1) (reachable-by pr2))",
     "((on kitchen_island_surface) (for fork-1) (reachable-by pr2))",
-    "((in-front-of plate-1) (near plate-1) (for knife-1) (reachable-by pr2))",
+    # plate-1 is 0.18 m from the island's back edge: "in front of" it (towards a viewer at
+    # that edge) leaves no room inside the 60 deg cone since issue 14; behind it does
+    "((behind plate-1) (near plate-1) (for knife-1) (reachable-by pr2))",
 )
 THREADS, CALLS = 4, 6
 PROBE_BASE = (1.0, 0.5, 0.3)

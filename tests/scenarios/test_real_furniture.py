@@ -242,7 +242,9 @@ def test_describe_a_mug_left_of_the_cup_on_its_board(shelf_world):
         pose,
         f"mug-x rests at {bottom:.4f} m, not on {board} at {BOARD_TOP_M[board]} m",
     )
-    assert {"left-of", "on"} <= relations, (pose, sorted(relations))
+    # "on" in describe means stacked on the reference since issue 14; the board is the support
+    assert placement.support == board, (pose, placement.support)
+    assert "left-of" in relations and "on" not in relations, (pose, sorted(relations))
     assert "right-of" not in relations, (pose, sorted(relations))
 
 

@@ -61,10 +61,10 @@ def assert_free(world, name):
 @pytest.mark.parametrize(
     ("description", "name", "expected"),
     [
-        (FORK, "fork-1", {"left-of", "near", "on"}),
-        (KNIFE, "knife-1", {"right-of", "near", "on"}),
-        (CUP, "cup-1", {"right-of", "behind", "near", "on"}),
-        (MUG, "mug-1", {"right-of", "behind", "near", "on"}),
+        (FORK, "fork-1", {"left-of", "near"}),
+        (KNIFE, "knife-1", {"right-of", "near"}),
+        (CUP, "cup-1", {"right-of", "behind", "near"}),
+        (MUG, "mug-1", {"right-of", "behind", "near"}),
     ],
 )
 def test_thesis_designators_hold_by_describe(reasoner, world, description, name, expected):

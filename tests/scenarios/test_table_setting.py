@@ -20,10 +20,10 @@ from spatial_designators.world import load_scene
 
 EXPECTED_RELATIONS = {
     "plate": set(),
-    "cup": {"right-of", "behind", "near", "on"},
-    "mug": {"right-of", "behind", "near", "on"},
-    "fork": {"left-of", "near", "on"},
-    "knife": {"right-of", "near", "on"},
+    "cup": {"right-of", "behind", "near"},
+    "mug": {"right-of", "behind", "near"},
+    "fork": {"left-of", "near"},
+    "knife": {"right-of", "near"},
 }
 
 SMALL_TABLE_URDF = """<?xml version="1.0"?>

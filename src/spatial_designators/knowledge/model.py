@@ -159,6 +159,13 @@ class GlobalSettings:
         default_placed_padding_m: Padding assumed for it, metres.
         default_reference_size_m: Size assumed for a reference that is a location, metres.
         default_reference_padding_m: Padding assumed for it, metres.
+        directional_cone_rad: Half-angle of the cone around a directional relation's axis in
+            which it holds (``describe``, the ``relations-hold`` validator), radians.
+        relation_holds_threshold: The score at or above which a relation holds, in (0, 1].
+        facing_tolerance_rad: How far the object's +x may point off the reference and still
+            ``facing`` it, radians.
+        aligned_tolerance_rad: How far the yaws of ``aligned-with`` objects may differ, rad.
+        aligned_offset_m: How far off the row's line an ``aligned-with`` object may be, m.
     """
 
     costmap_resolution_m: float
@@ -185,3 +192,8 @@ class GlobalSettings:
     default_placed_padding_m: float
     default_reference_size_m: float
     default_reference_padding_m: float
+    directional_cone_rad: float = 1.0471975511965976
+    relation_holds_threshold: float = 0.5
+    facing_tolerance_rad: float = 0.2617993877991494
+    aligned_tolerance_rad: float = 0.17453292519943295
+    aligned_offset_m: float = 0.03

@@ -199,9 +199,24 @@ _SETTING_CHECKS: dict[str, Any] = {
     "default_placed_padding_m": NON_NEGATIVE,
     "default_reference_size_m": NON_NEGATIVE,
     "default_reference_padding_m": NON_NEGATIVE,
+    "directional_cone_rad": _Number(minimum=0.0, maximum=0.5 * math.pi, exclusive_minimum=True),
+    "relation_holds_threshold": _Number(minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "facing_tolerance_rad": _Number(minimum=0.0, maximum=math.pi, exclusive_minimum=True),
+    "aligned_tolerance_rad": _Number(minimum=0.0, maximum=math.pi, exclusive_minimum=True),
+    "aligned_offset_m": POSITIVE,
 }
 """Per settings key: a _Number, (count, _Number) for a list, an int minimum for integers, or
 a range of integers."""
+
+_SETTING_DEFAULTS: dict[str, float] = {
+    "directional_cone_rad": math.pi / 3.0,
+    "relation_holds_threshold": 0.5,
+    "facing_tolerance_rad": math.radians(15.0),
+    "aligned_tolerance_rad": math.radians(10.0),
+    "aligned_offset_m": 0.03,
+}
+"""Settings added after schema version 1 was written (issue 14's relations): a knowledge file
+without them gets these."""
 
 TYPE_KEYS = (
     "shape",
@@ -221,7 +236,9 @@ def parse_settings(raw: object, path: str = "settings") -> GlobalSettings:
     table = _table(path, raw, _SETTING_CHECKS)
     values: dict[str, Any] = {}
     for key, check in _SETTING_CHECKS.items():
-        value = _required(path, table, key)
+        value = table[key] if key in table else _SETTING_DEFAULTS.get(key)
+        if value is None:
+            value = _required(path, table, key)
         field = f"{path}.{key}"
         if isinstance(check, _Number):
             values[key] = check.check(field, value)

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 from ..errors import InvalidInputError, UnknownNameError
 from ..knowledge import Knowledge, ObjectTypeInfo
 from ..world.geometry import lowest_z
+from .contract import RelationRegistry
 from .properties import single
 from .sizes import object_size
 
@@ -134,6 +135,8 @@ class RelationContext:
         #: The ``(on S)`` cost function of a region that is not a rectangle, per surface,
         #: placed type and yaws (:func:`.rules_on.footprint`).
         self.region_costs: dict[tuple[object, ...], PolygonCost] = {}
+        #: The relations the rules know (:mod:`.contract`); the reasoner installs them.
+        self.relations = RelationRegistry()
 
     # --- surfaces ----------------------------------------------------------------------------
 
@@ -147,15 +150,32 @@ class RelationContext:
         Its ``(on S)``, else the support of its first relation reference, else None (the
         floor, or no relation).
         """
-        from .rules import RELATION_KEYS
-
         on = single(designator, "on")
-        if on is not None:
+        if on is not None and str(on) in self.world.surfaces:
             return self.surface(str(on))
-        for key, value in designator.properties:
-            if key in RELATION_KEYS and str(value) in self.world.object_names:
-                return self.reference(str(value)).support
+        if on is not None:  # (on OBJECT): stacked, no surface
+            return None
+        for ref in self.locating_references(designator):
+            return self.reference(ref).support
         return None
+
+    def locating_references(self, designator: Designator) -> list[str]:
+        """The first reference of each locating relation property, in order, each once.
+
+        The references whose support is the placement's (``(left-of plate-1)``: plate-1;
+        ``(between a b)``: a); not ``facing``'s.
+        """
+        out: dict[str, None] = {}
+        for key, value in designator.properties:
+            if key not in self.relations:
+                continue
+            relation = self.relations.for_value(self, key, value)
+            if relation is None or not relation.locating:
+                continue
+            first = value[0] if isinstance(value, tuple) and value else value
+            if isinstance(first, str) and first in self.world.object_names:
+                out.setdefault(first, None)
+        return list(out)
 
     # --- objects -----------------------------------------------------------------------------
 

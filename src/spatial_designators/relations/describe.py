@@ -1,86 +1,97 @@
-"""Describing a scene: which relations hold between two objects (the inverse of resolving).
+"""Describing a scene: which relations hold between objects (the inverse of resolving).
 
-:func:`describe` uses the same definitions as the rules, with object ``a`` as the placed object
-and ``b`` as the reference:
+:func:`describe` asks every relation of the registry (:mod:`.contract`: the same objects that
+generate and validate poses) whether it holds for object ``a`` where it stands, relative to
+the references: with one reference the relations of arity 1 (``left-of``, ``near``, ``on``,
+...), with two the relations of arity 2 (``between``). The result is a frozenset that iterates
+(and prints) in the registry's order, so it reads the same every time:
+``Described(['left-of', 'near'])``.
 
-* ``left-of`` / ``right-of`` / ``in-front-of`` / ``behind``: the directional field of ``b``
-  (its support's closest edge, or the given viewpoint) is above the knowledge base's
-  directional threshold at ``a``'s bounding-box centre. Exactly one of each opposite pair
-  holds unless ``a`` lies on the axis;
-* ``near``: the centres are at most the near annulus's outer radius apart (closer is near too:
-  the resolver only samples the annulus because closer would collide);
-* ``far-from``: the centres are at least the far-from annulus's inner radius apart;
-* ``on``: ``a`` rests on the same surface as ``b``.
+The directional relations hold inside a cone of ``directional_cone_rad`` (60 deg) around their
+axis, so a fork left of a plate and 5 mm farther from the viewer is ``left-of`` and not also
+``behind``; a cup right of and behind a plate at 45 deg is both.
 """
 
 from __future__ import annotations
 
-import math
-from typing import TYPE_CHECKING
+from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from ..designators import LocationDesignator
 from ..errors import InvalidInputError
 from ..knowledge import Knowledge, knowledge_for_world
 from .context import RelationContext
-from .geometry import directional_field
-from .rules_directional import DIRECTIONS, field_frame
-from .sizes import far_radii, near_radii
+from .contract import RelationRegistry, subject_of
 
 if TYPE_CHECKING:
     from ..world import World
+
+
+class Described(frozenset[str]):
+    """The relations that hold, iterating in the registry's order (a frozenset otherwise)."""
+
+    _order: tuple[str, ...]
+
+    def __new__(cls, held: Iterable[str]) -> Described:
+        """The relations ``held``, in that order (repeats dropped)."""
+        items = list(dict.fromkeys(held))
+        out = super().__new__(cls, items)
+        out._order = tuple(items)
+        return out
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._order)
+
+    def __repr__(self) -> str:
+        return f"Described({list(self._order)!r})"
 
 
 def describe(
     world: World,
     a: str,
     b: str,
-    *,
+    *more: str,
     knowledge: Knowledge | None = None,
     viewpoint: object | None = None,
-) -> frozenset[str]:
-    """Return the relations that hold for object ``a`` relative to object ``b``.
+    relations: RelationRegistry | None = None,
+) -> Described:
+    """Return the relations that hold for object ``a`` relative to ``b`` (and ``more``).
 
     Args:
-        world: The world both objects are in.
-        a: The object described (the "placed" object).
-        b: The reference object.
+        world: The world the objects are in.
+        a: The object described (as if it were the placed object).
+        b: The (first) reference object.
+        *more: Further references, for relations of higher arity (``between``: one more).
         knowledge: Sizes, paddings and thresholds (default knowledge base).
         viewpoint: Optional viewer (object name, ``"robot"`` or ``(x, y)``) for the
             directional relations, as in ``(viewpoint V)``.
+        relations: The relations to ask (default: the built-in ones; a reasoner's
+            :meth:`~spatial_designators.reasoner.SpatialReasoner.describe` passes its own).
+
+    Raises:
+        InvalidInputError: ``a`` is one of the references.
+        UnknownObjectError: an object does not exist (the message lists the world's objects).
     """
-    if a == b:
+    refs = (b, *more)
+    if a in refs:
         raise InvalidInputError(f"describe: '{a}' cannot be related to itself")
     base = knowledge if knowledge is not None else Knowledge.default()
     ctx = RelationContext(world, knowledge_for_world(base, world))
-    props: list[tuple[str, object]] = [("for", a)]
-    if viewpoint is not None:
-        props.append(("viewpoint", viewpoint))
-    designator = LocationDesignator(props)
-    ref = ctx.reference(b)
-    obj = ctx.reference(a)
-    placed = ctx.placed(designator)
-    ax, ay = obj.center_xy_in_world
-    holds: set[str] = set()
-    threshold = ctx.knowledge.settings.directional_field_threshold
-    for relation in DIRECTIONS:
-        ref_xy, yaw, axis, predicate = field_frame(ctx, relation, b, designator)
-        value = directional_field(
-            np.array([ax]), np.array([ay]), ref_xy, yaw, axis, predicate, threshold
-        )
-        if float(value[0]) > threshold:
-            holds.add(relation)
-    s = ctx.knowledge.settings
-    distance = math.dist(obj.center_xy_in_world, ref.center_xy_in_world)
-    near = near_radii(
-        ref.size_m, ref.padding_m, placed.size_m, placed.padding_m, s.near_width_factor
-    )
-    far = far_radii(ref.size_m, ref.padding_m, placed.size_m, placed.padding_m, s.far_width_factor)
-    if distance <= near.max_m + 1e-9:
-        holds.add("near")
-    if distance >= far.min_m - 1e-9:
-        holds.add("far-from")
-    if ref.support is not None and obj.support is not None and ref.support.name == obj.support.name:
-        holds.add("on")
-    return frozenset(holds)
+    if relations is None:
+        from .builtin import default_relations
+
+        relations = RelationRegistry(default_relations())
+    ctx.relations = relations
+    for name in refs:
+        ctx.reference(name)  # exists, or the error lists the objects
+    ctx.reference(a)
+    subject = subject_of(ctx, a, viewpoint)
+    held: list[str] = []
+    for relation in relations:
+        if relation.arity != len(refs) or relation.key in held:
+            continue
+        if not relation.applies(ctx, refs[0] if len(refs) == 1 else refs):
+            continue
+        args: Any = refs[0] if len(refs) == 1 else refs
+        if relation.holds(ctx, relation.references(args), subject):
+            held.append(relation.key)
+    return Described(held)

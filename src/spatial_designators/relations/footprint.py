@@ -39,6 +39,12 @@ if TYPE_CHECKING:
     from .context import PlacedInfo, RelationContext
 
 
+#: Relations that set the placed object's yaw themselves (any yaw may come out of them).
+TURNING_KEYS = frozenset({"facing", "aligned-with"})
+#: Yaws standing for "any yaw" in the footprint's erosion (conservative between them).
+ANY_YAW_SAMPLES = 16
+
+
 @dataclass(frozen=True)
 class Footprint:
     """An object's outline in the (x, y) plane of its frame, m.
@@ -201,16 +207,14 @@ def placed_yaws(ctx: RelationContext, designator: Designator, surface: Surface) 
     sampled yaws about each relation reference's aligned edge (or the viewpoint's line of
     sight), or, with no relation, about each edge of ``surface``.
     """
-    from .rules import RELATION_KEYS
-
     placed = ctx.placed(designator)
     if placed.rotationally_symmetric or not placed.orientation_matters:
         return [0.0]
     s = ctx.knowledge.settings
     offsets = yaw_offsets(s.relation_orientation_samples, s.relation_orientation_step_rad)
-    references = dict.fromkeys(  # each reference once: ``(near R)`` may repeat
-        str(value) for key, value in designator.properties if key in RELATION_KEYS
-    )
+    if any(key in TURNING_KEYS for key in designator.property_keys()):
+        return [k * 2.0 * math.pi / ANY_YAW_SAMPLES for k in range(ANY_YAW_SAMPLES)]
+    references = ctx.locating_references(designator)  # each once: ``(near R)`` may repeat
     bases = [reference_base_yaw(ctx, name, designator) for name in references]
     if not bases:
         bases = surface.edge_yaws_rad()

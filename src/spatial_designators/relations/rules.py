@@ -1,62 +1,117 @@
-"""Install every relation rule module, the relation validators and the automatic sampler.
+"""Install the relation rules, the relations (:mod:`.contract`), validators and the sampler.
+
+Every relation is a :class:`~.contract.Relation` object in the context's registry
+(:attr:`RelationContext.relations`); one generic clause asks the relation of each relation
+property for its contributions (:func:`install_relation`), so a new relation is one object.
 
 Automatic sampler choice (the thesis's future work, automated), used by the resolver's
 ``"auto"`` sampler policy: a designator without a ``(sampler random|priority)`` property is
 sampled
 
-* by **priority** (best cell first, each cell once) when it has a directional relation
-  (``left-of``, ``right-of``, ``in-front-of``, ``behind``) or a ``(context table-setting)``:
-  the thesis switched priority sampling on for exactly these, where the best cell is the
-  intended placement and random draws waste time on the map's tails;
+* by **priority** (best cell first, each cell once) when one of its relations hints so (the
+  directional ``left-of``, ``right-of``, ``in-front-of``, ``behind``, and ``between``) or it
+  has a ``(context table-setting)``: the thesis switched priority sampling on for exactly
+  these, where the best cell is the intended placement and random draws waste time on the
+  map's tails;
 * at **random** (weighted, with replacement) otherwise (plain ``(on SURFACE)``, ``near`` or
   ``far-from`` alone), where any cell of the region is as good and variety is wanted.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+from ..costmaps import LocationCostmap
+from ..errors import InvalidInputError
+from ..logic import RuleBase, Substitution, Symbol, to_python, walk
 from ..typing import SamplerName
-from . import (
-    rules_directional,
-    rules_distance,
-    rules_floor,
-    rules_on,
-    rules_placed,
-    rules_table_setting,
-    validators,
-)
+from . import rules_floor, rules_on, rules_placed, rules_table_setting, validators
+from .builtin import BUILTIN_KEYS, default_relations
 from .context import RelationContext
+from .contract import Relation
 
 if TYPE_CHECKING:
     from ..designators import Designator, Resolver
 
-RELATION_KEYS = ("left-of", "right-of", "in-front-of", "behind", "near", "far-from")
-PRIORITY_KEYS = frozenset(rules_directional.DIRECTIONS)
+MODULE = "relations"
+#: The built-in relations' keys (custom ones join the context's registry).
+RELATION_KEYS = BUILTIN_KEYS
 #: Keys that make the location a costmap sample.
 PLACEMENT_KEYS = (*RELATION_KEYS, "on", "side", "context", "object-count")
 
+RULES = """
+(<- (desig-costmap ?d ?cm)
+    (desig-prop ?d (?key ?arg))
+    (relation-key ?key)
+    (relation-applies ?key ?arg)
+    (costmap ?cm)
+    (relation-contribute ?key ?arg ?d ?cm))
+"""
 
-def choose_sampler(designator: Designator) -> SamplerName:
+
+def choose_sampler(ctx: RelationContext, designator: Designator) -> SamplerName:
     """The automatic sampler of a designator (see the module docstring)."""
-    keys = set(designator.property_keys())
-    if keys & PRIORITY_KEYS or designator.get("context") == "table-setting":
+    if designator.get("context") == "table-setting":
         return "priority"
+    for key, value in designator.properties:
+        relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+        if relation is not None and relation.sampler == "priority":
+            return "priority"
     return "random"
+
+
+def install_relation(resolver: Resolver, ctx: RelationContext, relation: Relation) -> None:
+    """Add one relation to the context's registry and declare its key to the resolver."""
+    new_key = relation.key not in ctx.relations
+    ctx.relations.add(relation)
+    if new_key:
+        resolver.rule_base.add(f"(relation-key {relation.key})", module=MODULE)
+        resolver.register_keys("location", (relation.key,))
+    if relation.locating:
+        resolver.rule_base.add(f"(support-relation {relation.key})", module=MODULE)
+
+
+def _key_and_value(args: tuple[Any, ...], s: Substitution) -> tuple[str, Any]:
+    key = walk(args[0], s)
+    if not isinstance(key, Symbol):
+        raise InvalidInputError(f"relation key must be a symbol, got {key!r}")
+    return key.name, to_python(walk(args[1], s))
 
 
 def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
     """Install the relation modules, validators and automatic sampler choice into ``resolver``."""
     rb = resolver.rule_base
-    rb.add("\n".join(f"(relation-key {k})" for k in RELATION_KEYS), module="relations")
-    for module in (
-        rules_on,
-        rules_floor,
-        rules_directional,
-        rules_distance,
-        rules_table_setting,
-        rules_placed,
-    ):
-        module.install(resolver, ctx)
+
+    def applies(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Substitution | None:
+        key, value = _key_and_value(args, s)
+        return s if ctx.relations.for_value(ctx, key, value) is not None else None
+
+    def contribute(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Substitution | None:
+        key, value = _key_and_value(args, s)
+        designator, costmap = walk(args[2], s), walk(args[3], s)
+        relation = ctx.relations.for_value(ctx, key, value)
+        if relation is None or not isinstance(costmap, LocationCostmap):
+            return None
+        refs = relation.references(value)
+        for fn in relation.functions(ctx, refs, designator, costmap):
+            costmap.add_function(fn)
+        orientation = relation.orientation(ctx, refs, designator)
+        if orientation is not None:
+            costmap.add_orientation_generator(orientation)
+        height = relation.height(ctx, refs, designator)
+        if height is not None:
+            costmap.add_height_generator(height)
+        return s
+
+    rb.define("relation-applies", applies, arity=2, deterministic=True)
+    rb.define("relation-contribute", contribute, arity=4, deterministic=True)
+    rules_on.install(resolver, ctx)
+    rules_floor.install(resolver, ctx)
+    rb.add(RULES, module=MODULE)
+    resolver.register_keys("location", ("viewpoint",))
+    for relation in default_relations():
+        install_relation(resolver, ctx, relation)
+    rules_table_setting.install(resolver, ctx)
+    rules_placed.install(resolver, ctx)
     validators.install(resolver, ctx)
-    resolver.costmaps.set_auto_sampler(choose_sampler)
+    resolver.costmaps.set_auto_sampler(lambda d: choose_sampler(ctx, d))

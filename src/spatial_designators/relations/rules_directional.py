@@ -18,32 +18,27 @@ defines the directions from a viewer at V looking at REF instead
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..costmaps import FunctionCost
 from ..errors import InvalidInputError
 from .context import RelationContext
+from .contract import Relation, Subject
 from .geometry import closest_edge, directional_field, relation_axis
 from .properties import single
 from .viewpoint import viewpoint_axis
 
 if TYPE_CHECKING:
-    from ..designators import Designator, Resolver
+    from ..costmaps import CostFunction
+    from ..designators import Designator
 
-MODULE = "relations.directional"
 DIRECTIONS = ("left-of", "right-of", "in-front-of", "behind")
 #: CRAM 2012 "field-generator" score.
 FIELD_SCORE = 7.0
-
-RULES = """
-(<- (desig-costmap ?d ?cm)
-    (desig-prop ?d (?relation ?ref))
-    (member ?relation (left-of right-of in-front-of behind))
-    (costmap ?cm)
-    (costmap-add-function ?_ (directional-field ?relation ?ref ?d ?cm) ?cm))
-"""
 
 
 def viewer_xy(ctx: RelationContext, viewpoint: object) -> tuple[float, float]:
@@ -67,9 +62,18 @@ def viewer_xy(ctx: RelationContext, viewpoint: object) -> tuple[float, float]:
 def field_frame(
     ctx: RelationContext, relation: str, ref_name: str, designator: Designator
 ) -> tuple[tuple[float, float], float, str, str]:
-    """``(ref_xy, frame_yaw, axis, predicate)`` of a directional relation."""
+    """``(ref_xy, frame_yaw, axis, predicate)`` of a directional relation of a designator."""
+    return frame(ctx, relation, ref_name, single(designator, "viewpoint"))
+
+
+def frame(
+    ctx: RelationContext, relation: str, ref_name: str, viewpoint: object
+) -> tuple[tuple[float, float], float, str, str]:
+    """``(ref_xy, frame_yaw, axis, predicate)`` of a directional relation, from a viewpoint.
+
+    Without one (None) the viewer stands at the edge of the reference's support closest to it.
+    """
     ref = ctx.reference(ref_name)
-    viewpoint = single(designator, "viewpoint")
     if viewpoint is not None:
         frame_yaw, axis, predicate = viewpoint_axis(
             relation, viewer_xy(ctx, viewpoint), ref.center_xy_in_world
@@ -108,9 +112,54 @@ def field(
     return FunctionCost(f"{relation}-{ref_name}", FIELD_SCORE, values)
 
 
-def install(resolver: Resolver, ctx: RelationContext) -> None:
-    """Register the factories and clauses of this module."""
-    rb = resolver.rule_base
-    rb.register("directional-field", lambda r, ref, d, cm: field(ctx, r, ref, d, cm))
-    rb.add(RULES, module=MODULE)
-    resolver.register_keys("location", (*DIRECTIONS, "viewpoint"))
+class Directional(Relation):
+    """``left-of``, ``right-of``, ``in-front-of``, ``behind`` REF (see the module docstring).
+
+    Score: the ``|cos|`` of the angle between the offset from REF's centre and the relation's
+    axis, on its half-plane (0 on the other); it holds within the knowledge base's
+    ``directional_cone_rad`` of the axis (60 deg: a fork 5 mm farther than its plate is
+    left-of, not also behind, while a cup right of and behind a plate at 45 deg is both).
+    """
+
+    sampler = "priority"
+
+    def functions(
+        self, ctx: RelationContext, refs: tuple[Any, ...], designator: Designator, costmap: Any
+    ) -> Sequence[CostFunction]:
+        """The directional field."""
+        return (field(ctx, self.key, refs[0], designator, costmap),)
+
+    def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
+        """``|cos|`` on the relation's half-plane at the subject's centre."""
+        ref_xy, yaw, axis, predicate = frame(ctx, self.key, refs[0], subject.viewpoint)
+        x, y = subject.centre_xy_in_world
+        value = directional_field(np.array([x]), np.array([y]), ref_xy, yaw, axis, predicate)
+        return float(value[0])
+
+    def threshold(self, ctx: RelationContext) -> float:
+        """``cos(directional_cone_rad)``."""
+        return math.cos(ctx.knowledge.settings.directional_cone_rad)
+
+
+class LeftOf(Directional):
+    """``(left-of REF)``."""
+
+    key = "left-of"
+
+
+class RightOf(Directional):
+    """``(right-of REF)``."""
+
+    key = "right-of"
+
+
+class InFrontOf(Directional):
+    """``(in-front-of REF)``."""
+
+    key = "in-front-of"
+
+
+class Behind(Directional):
+    """``(behind REF)``."""
+
+    key = "behind"

@@ -11,35 +11,24 @@ centre of the reference's bounding box, which must lie on the costmap (else
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from ..costmaps import GaussianCost, RangeCost
 from ..errors import InvalidInputError
-from .context import RelationContext
+from .context import PlacedInfo, RelationContext
+from .contract import Relation, Subject, soft_at_least, soft_at_most
 from .properties import single
 from .sizes import RadiusRange, far_radii, near_radii
 
 if TYPE_CHECKING:
-    from ..designators import Designator, Resolver
+    from ..costmaps import CostFunction
+    from ..designators import Designator
 
-MODULE = "relations.distance"
 #: CRAM 2012 scores: "range-generator" 2, "gaussian-generator" 6.
 RANGE_SCORE = 2.0
 GAUSSIAN_SCORE = 6.0
-
-RULES = """
-(<- (desig-costmap ?d ?cm)
-    (desig-prop ?d (near ?ref))
-    (costmap ?cm)
-    (costmap-add-function ?_ (distance-ring near outer ?ref ?d ?cm) ?cm)
-    (costmap-add-function ?_ (distance-ring near inner ?ref ?d ?cm) ?cm)
-    (costmap-add-function ?_ (near-preference ?ref ?d ?cm) ?cm))
-(<- (desig-costmap ?d ?cm)
-    (desig-prop ?d (far-from ?ref))
-    (costmap ?cm)
-    (costmap-add-function ?_ (distance-ring far-from outer ?ref ?d ?cm) ?cm)
-    (costmap-add-function ?_ (distance-ring far-from inner ?ref ?d ?cm) ?cm))
-"""
 
 
 def radii(
@@ -48,8 +37,14 @@ def radii(
     """The annulus radii (m) of ``(relation ref_name)`` for the designator's placed object."""
     if single(designator, "for") == ref_name:
         raise InvalidInputError(f"({relation} {ref_name}) relates '{ref_name}' to itself")
+    return radii_for(ctx, relation, ref_name, ctx.placed(designator))
+
+
+def radii_for(
+    ctx: RelationContext, relation: str, ref_name: str, placed: PlacedInfo
+) -> RadiusRange:
+    """The annulus radii (m) of ``(relation ref_name)`` for a placed object."""
     ref = ctx.reference(ref_name)
-    placed = ctx.placed(designator)
     s = ctx.knowledge.settings
     if relation == "near":
         return near_radii(
@@ -91,10 +86,52 @@ def preference(
     )
 
 
-def install(resolver: Resolver, ctx: RelationContext) -> None:
-    """Register the factories and clauses of this module."""
-    rb = resolver.rule_base
-    rb.register("distance-ring", lambda rel, side, ref, d, cm: ring(ctx, rel, side, ref, d, cm))
-    rb.register("near-preference", lambda ref, d, cm: preference(ctx, ref, d, cm))
-    rb.add(RULES, module=MODULE)
-    resolver.register_keys("location", ("near", "far-from"))
+class Near(Relation):
+    """``(near REF)``: the annulus and its gaussian; holds within the outer radius.
+
+    Closer is near too: only the annulus is sampled because closer would collide.
+    """
+
+    key = "near"
+
+    def functions(
+        self, ctx: RelationContext, refs: tuple[Any, ...], designator: Designator, costmap: Any
+    ) -> Sequence[CostFunction]:
+        """The outer disc, the inner hole and the preference gaussian."""
+        ref = refs[0]
+        return (
+            ring(ctx, "near", "outer", ref, designator, costmap),
+            ring(ctx, "near", "inner", ref, designator, costmap),
+            preference(ctx, ref, designator, costmap),
+        )
+
+    def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
+        """``soft_at_most(distance, r_max)``."""
+        r = radii_for(ctx, "near", refs[0], subject.placed)
+        return soft_at_most(_distance(ctx, refs[0], subject), r.max_m)
+
+
+class FarFrom(Relation):
+    """``(far-from REF)``: the far annulus; holds from its inner radius on."""
+
+    key = "far-from"
+
+    def functions(
+        self, ctx: RelationContext, refs: tuple[Any, ...], designator: Designator, costmap: Any
+    ) -> Sequence[CostFunction]:
+        """The outer disc and the inner hole."""
+        ref = refs[0]
+        return (
+            ring(ctx, "far-from", "outer", ref, designator, costmap),
+            ring(ctx, "far-from", "inner", ref, designator, costmap),
+        )
+
+    def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
+        """``soft_at_least(distance, r_min)``."""
+        r = radii_for(ctx, "far-from", refs[0], subject.placed)
+        return soft_at_least(_distance(ctx, refs[0], subject), r.min_m)
+
+
+def _distance(ctx: RelationContext, ref_name: str, subject: Subject) -> float:
+    """Centre-to-centre distance (m) of the subject and the reference."""
+    return math.dist(subject.centre_xy_in_world, ctx.reference(ref_name).center_xy_in_world)

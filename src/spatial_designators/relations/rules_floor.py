@@ -43,7 +43,7 @@ ROOM_SCORE = 3.0
 RULES = """
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (?relation ?ref))
-    (relation-key ?relation)
+    (support-relation ?relation)
     (not (reference-support ?ref ?_))
     (not (desig-prop ?d (on ?_)))
     (costmap ?cm)

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..costmaps import FunctionCost, OrientedBoxCost, PolygonCost, constant_height_generator
 from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
-from ..logic import RuleBase, Substitution, Symbol, unify, walk
+from ..logic import RuleBase, Substitution, Symbol, to_python, unify, walk
 from ..typing import HeightGenerator
 from .context import PlacedInfo, RelationContext
 from .footprint import (
@@ -53,6 +53,7 @@ REGION_COSTS_KEPT = 256
 RULES = """
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (on ?surface))
+    (is-surface ?surface)
     (costmap ?cm)
     (costmap-add-function ?_ (surface-footprint ?surface ?d) ?cm)
     (costmap-add-height-generator (surface-height ?surface ?d) ?cm))
@@ -62,7 +63,7 @@ RULES = """
     (costmap-add-function ?_ (surface-side ?side ?d) ?cm))
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (?relation ?ref))
-    (relation-key ?relation)
+    (support-relation ?relation)
     (not (desig-prop ?d (on ?_)))
     (reference-support ?ref ?surface)
     (costmap ?cm)
@@ -70,7 +71,7 @@ RULES = """
     (costmap-add-height-generator (surface-height ?surface ?d) ?cm))
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (?relation ?ref))
-    (relation-key ?relation)
+    (support-relation ?relation)
     (not (reference-support ?ref ?_))
     (not (desig-prop ?d (on ?_)))
     (costmap ?cm)
@@ -192,12 +193,24 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         rb: RuleBase, args: tuple[Any, ...], s: Substitution
     ) -> Substitution | None:
         ref = walk(args[0], s)
+        if isinstance(ref, tuple) and ref:  # (between a b): a's support
+            ref = walk(ref[0], s)
         if isinstance(ref, Symbol):
             support = ctx.reference(ref.name).support
             if support is not None:
                 return unify(args[1], Symbol(support.name), s)
         return None
 
+    def is_surface(rb: RuleBase, args: tuple[Any, ...], s: Substitution) -> Substitution | None:
+        value = to_python(walk(args[0], s))
+        if isinstance(value, str) and value in ctx.world.surfaces:
+            return s
+        if isinstance(value, str) and value in ctx.world.object_names:
+            return None  # (on OBJECT): stacked (the relation of that name)
+        known = [*ctx.world.surfaces, *ctx.world.object_names]
+        raise UnknownNameError("surface", value, known)  # the known list names objects too
+
     rb.define("reference-support", reference_support, arity=2, deterministic=True)
+    rb.define("is-surface", is_surface, arity=1, deterministic=True)
     rb.add(RULES, module=MODULE)
     resolver.register_keys("location", ("on", "for", "type", "side"))

@@ -34,13 +34,14 @@ MODULE = "relations.placed"
 RULES = """
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (?relation ?ref))
-    (relation-key ?relation)
+    (support-relation ?relation)
     (placed-orientation-matters ?d)
     (costmap ?cm)
     (costmap-add-orientation-generator (reference-aligned-orientation ?ref ?d) ?cm))
 (<- (desig-costmap ?d ?cm)
     (desig-prop ?d (on ?surface))
-    (not (and (desig-prop ?d (?relation ?_)) (relation-key ?relation)))
+    (is-surface ?surface)
+    (not (and (desig-prop ?d (?relation ?_)) (support-relation ?relation)))
     (placed-orientation-matters ?d)
     (costmap ?cm)
     (costmap-add-orientation-generator (surface-aligned-orientation ?surface ?d) ?cm))
@@ -53,12 +54,16 @@ def _sampled(ctx: RelationContext, base_yaw: float) -> list[Quaternion]:
     return [quaternion_from_yaw(normalize_angle(base_yaw + d)) for d in offsets]
 
 
-def reference_base_yaw(ctx: RelationContext, ref_name: str, designator: Designator) -> float:
+def reference_base_yaw(
+    ctx: RelationContext, ref_name: str | tuple[str, ...], designator: Designator
+) -> float:
     """The world yaw (rad) an oriented object placed relative to ``ref_name`` is aligned with.
 
     The yaw of the support edge closest to the reference, the viewer's line of sight with
     ``(viewpoint V)``, or 0 for a reference on no support. The samples are offsets about it.
     """
+    if isinstance(ref_name, tuple):  # (between a b): aligned with a's edge
+        ref_name = ref_name[0]
     ref = ctx.reference(ref_name)
     viewpoint = single(designator, "viewpoint")
     if viewpoint is not None:
@@ -75,7 +80,7 @@ def reference_base_yaw(ctx: RelationContext, ref_name: str, designator: Designat
 
 
 def reference_aligned(
-    ctx: RelationContext, ref_name: str, designator: Designator
+    ctx: RelationContext, ref_name: str | tuple[str, ...], designator: Designator
 ) -> OrientationGenerator:
     """Yaws aligned with the support edge closest to the reference (same for every cell)."""
     orientations = _sampled(ctx, reference_base_yaw(ctx, ref_name, designator))

@@ -7,6 +7,10 @@
   goes, since relations measure objects from there: for an object whose frame is off its
   centre (a mug, a scanned mesh) the functions are evaluated exactly at that point, as no cell
   centre lies there. Without ``for``, a threshold or a costmap: unknown.
+* ``relations-hold`` (priority 5.2): every relation of the designator holds for the placed
+  object at the pose (:meth:`~.contract.Relation.holds`, the definition ``describe`` uses):
+  a pose the merged costmap accepts but that lies outside a directional relation's cone, or
+  beyond ``near``'s outer radius, is rejected with the relation named.
 * ``support`` (priority 6.5, after ``collision``, which rejects most candidates for less):
   a pose on a surface (its ``(on S)``, else the first relation reference's support) keeps the
   placed object's footprint, at the pose's yaw, inside the surface's region, and rests flat on
@@ -31,6 +35,7 @@ from ..designators import Rejected, Verdict
 from ..errors import InvalidDistributionError, NoCandidatesError
 from ..pose import Pose
 from .context import PlacedInfo, RelationContext
+from .contract import Subject, subject_at
 from .footprint import placed_footprint
 from .support_check import footprint_inside, ground_under, probe_points
 
@@ -43,6 +48,7 @@ if TYPE_CHECKING:
 #: them slightly.
 ENVIRONMENT_DEPTH_M = 0.01
 RELATION_THRESHOLD_PRIORITY = 5
+RELATIONS_HOLD_PRIORITY = 5.2
 COLLISION_PRIORITY = 6
 #: After the collision check: that one rejects most candidates and costs half as much.
 SUPPORT_PRIORITY = 6.5
@@ -136,8 +142,25 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
             return Rejected(ground.reason)
         return Verdict.UNKNOWN
 
+    def relations_hold(designator: Designator, candidate: Any) -> Verdict | Rejected:
+        if not isinstance(candidate, Pose):
+            return Verdict.UNKNOWN
+        subject: Subject | None = None
+        for key, value in designator.properties:
+            relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+            if relation is None:
+                continue
+            if subject is None:
+                subject = subject_at(ctx, designator, candidate)
+            refs = relation.references(value)
+            score = relation.score(ctx, refs, subject)
+            if score < relation.threshold(ctx) - 1e-12:
+                return Rejected(f"({key} {' '.join(map(str, refs))}) does not hold")
+        return Verdict.UNKNOWN
+
     resolver.register_validator(
         "relation-threshold", relation_threshold, priority=RELATION_THRESHOLD_PRIORITY
     )
+    resolver.register_validator("relations-hold", relations_hold, priority=RELATIONS_HOLD_PRIORITY)
     resolver.register_validator("support", support, priority=SUPPORT_PRIORITY)
     resolver.register_validator("collision", collision, priority=COLLISION_PRIORITY)

@@ -1,0 +1,15 @@
+"""The built-in relations, in the order :func:`~.describe.describe` lists them."""
+
+from __future__ import annotations
+
+from .contract import Relation
+from .rules_directional import Behind, InFrontOf, LeftOf, RightOf
+from .rules_distance import FarFrom, Near
+
+BUILTIN_KEYS = ("left-of", "right-of", "in-front-of", "behind", "near", "far-from")
+"""The keys of :func:`default_relations`."""
+
+
+def default_relations() -> list[Relation]:
+    """New instances of the built-in relations."""
+    return [LeftOf(), RightOf(), InFrontOf(), Behind(), Near(), FarFrom()]
