@@ -158,6 +158,10 @@ class Relation(ABC):
         return self.score(ctx, refs, subject) >= self.threshold(ctx) - 1e-12
 
 
+class DuplicateRelationError(InvalidInputError):
+    """A relation of the same class is registered under that key already."""
+
+
 class RelationRegistry:
     """The relations of one reasoner by key, in registration order.
 
@@ -179,6 +183,7 @@ class RelationRegistry:
 
         Raises:
             InvalidInputError: not a :class:`Relation`, or no key / a bad arity.
+            DuplicateRelationError: a relation of the same class has this key already.
         """
         if not isinstance(relation, Relation):
             raise InvalidInputError(f"not a Relation: {relation!r}")
@@ -188,6 +193,10 @@ class RelationRegistry:
         if not isinstance(relation.arity, int) or not 1 <= relation.arity <= 8:
             raise InvalidInputError(f"relation '{key}': arity must be 1..8, got {relation.arity!r}")
         with self._lock:
+            if any(type(r) is type(relation) for r in self._by_key.get(key, ())):
+                raise DuplicateRelationError(
+                    f"relation '{key}' ({type(relation).__name__}) is already registered"
+                )
             by_key = dict(self._by_key)
             by_key[key] = (*by_key.get(key, ()), relation)
             self._by_key = by_key
