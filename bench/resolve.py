@@ -8,7 +8,9 @@ designators on furniture that is not one rectangle (issue 13: ``tests/data/issue
 counter (two boxes in one link) and on a shelf's lowest board (under two more), each with its
 ratio to the rectangular ``plate_ms`` of the same run (goal <= 1.5); and a mug left of a cup on
 that lowest board (``shelf_relation_ms``) with its ratio to the same designator on the island
-(``island_relation_ms``). Run: ``python bench/resolve.py``.
+(``island_relation_ms``). ``*_cold_ms`` resolve on a fresh reasoner each time (no eroded region
+or raster cached by an earlier call), with ``*_cold_ratio`` to ``plate_cold_ms``. Run:
+``python bench/resolve.py``.
 """
 
 from __future__ import annotations
@@ -72,6 +74,17 @@ def median_ms(fn, repeats: int = REPEATS) -> float:
     return 1000.0 * statistics.median(times)
 
 
+def cold_median_ms(world, description: str, repeats: int = 15) -> float:
+    """Median ms of a first resolution on a fresh reasoner (no cache of any earlier call)."""
+    times = []
+    for _ in range(repeats):
+        reasoner = SpatialReasoner(world, seed=0)
+        start = time.perf_counter()
+        reasoner.resolve(description)
+        times.append(time.perf_counter() - start)
+    return 1000.0 * statistics.median(times)
+
+
 def main() -> None:
     world = load_scene(
         {
@@ -83,6 +96,7 @@ def main() -> None:
     out: dict[str, object] = {}
     for key, description in DESIGNATORS.items():
         out[f"{key}_ms"] = round(median_ms(lambda d=description: reasoner.resolve(d)), 3)
+    out["plate_cold_ms"] = round(cold_median_ms(world, DESIGNATORS["plate"]), 3)
 
     snapshot = world.snapshot()
     candidates: list[int] = []
@@ -112,8 +126,10 @@ def main() -> None:
         with load_scene(scene, visual_shapes=False) as furniture:
             r = SpatialReasoner(furniture, seed=0)
             out[f"{key}_ms"] = round(median_ms(lambda r=r, d=description: r.resolve(d)), 3)
+            out[f"{key}_cold_ms"] = round(cold_median_ms(furniture, description), 3)
         if key != "shelf_relation":
             out[f"{key}_ratio"] = round(out[f"{key}_ms"] / out["plate_ms"], 3)
+            out[f"{key}_cold_ratio"] = round(out[f"{key}_cold_ms"] / out["plate_cold_ms"], 3)
     island = load_scene(
         {
             "environment": "kitchen",

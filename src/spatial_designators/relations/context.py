@@ -19,7 +19,7 @@ import math
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError, UnknownNameError
 from ..knowledge import Knowledge, ObjectTypeInfo
@@ -33,7 +33,10 @@ if TYPE_CHECKING:
     from ..designators import Designator
     from ..pose import Pose
     from ..world import Surface, World
+    from ..world.geometry import OrientedBox
 
+REFERENCES_KEPT = 512
+"""Reference infos a context keeps (per object, type, pose and environments)."""
 SUPPORT_SLACK_M = 0.02
 """A surface whose top is at most this far above an object's lowest point supports it, m:
 resting objects sink into a mesh-hull surface by a few millimetres, and a scanned object's
@@ -122,8 +125,19 @@ def type_from_name(name: str) -> str:
     return m.group("type") if m else name
 
 
+def footprint_of_box(box: OrientedBox) -> Any:
+    """The (x, y) outline of an object's box in the world: the hull of its corners (shapely)."""
+    import shapely
+
+    return shapely.MultiPoint(box.corners()[:, :2]).convex_hull
+
+
 class RelationContext:
-    """Object and surface queries for the relation rules over one world and knowledge base."""
+    """Object and surface queries for the relation rules over one world and knowledge base.
+
+    Thread safety: shared by the threads of one reasoner, whose calls hold the world's lock;
+    its caches are plain dicts (a race at worst computes an entry twice).
+    """
 
     def __init__(self, world: World, knowledge: Knowledge) -> None:
         self.world = world
@@ -137,6 +151,7 @@ class RelationContext:
         self.region_costs: dict[tuple[object, ...], PolygonCost] = {}
         #: The relations the rules know (:mod:`.contract`); the reasoner installs them.
         self.relations = RelationRegistry()
+        self._references: dict[tuple[object, ...], ReferenceInfo] = {}
 
     # --- surfaces ----------------------------------------------------------------------------
 
@@ -188,6 +203,13 @@ class RelationContext:
         if name not in self.world.object_names:
             raise UnknownObjectError("reference object", name, self.world.object_names)
         obj = self.world.object(name)
+        # the same object at the same pose (and the same environments) has the same info: the
+        # validators ask for it once per relation and candidate
+        pose = obj.pose_in_world
+        key = (name, obj.type, pose.position, pose.orientation, self.world.environments)
+        cached = self._references.get(key)
+        if cached is not None:
+            return cached
         box = obj.box_in_world
         cx, cy = box.center.position[0], box.center.position[1]
         ex, ey = (
@@ -196,8 +218,11 @@ class RelationContext:
         )
         info = self._type_info(obj.type)
         # the highest surface at or below its bottom (a shelf's lower board, not the ones above)
-        support = self.world.surface_below(cx, cy, obj.aabb_in_world.min_m[2] + SUPPORT_SLACK_M)
-        return ReferenceInfo(
+        # under its footprint (a plate bridging a counter's gap stands on the counter)
+        support = self.world.surface_under(
+            footprint_of_box(box), obj.aabb_in_world.min_m[2] + SUPPORT_SLACK_M
+        )
+        found = ReferenceInfo(
             name=name,
             type=obj.type,
             center_xy_in_world=(float(cx), float(cy)),
@@ -207,6 +232,10 @@ class RelationContext:
             padding_m=info.padding_m,
             support=support,
         )
+        if len(self._references) >= REFERENCES_KEPT:
+            self._references.clear()
+        self._references[key] = found
+        return found
 
     def reference_on(self, name: object, costmap: object) -> ReferenceInfo:
         """The reference ``name``, which must also lie on ``costmap``'s grid.

@@ -18,8 +18,9 @@ The room is computed on the grid of the costmap the rule builds (the reasoner's 
 whole world extent): a :class:`~spatial_designators.world.floor.FloorPlan` caches the raster
 and its labelling per grid (~5 ms at 1 cm over the built-in kitchen), this module the shrunk
 room per room and reach (one distance transform, a few ms), and a costmap reads it on its
-window (a slice). The height band of the furniture is
-:data:`~spatial_designators.world.floor.OBSTACLE_TOP_M`.
+window (a slice). Furniture is what overlaps the band from the floor up to the placed
+object's own height (at least 5 cm): a cup near a plate under a table may stand under the table
+top, between its legs.
 """
 
 from __future__ import annotations
@@ -29,8 +30,9 @@ from typing import TYPE_CHECKING
 
 from ..costmaps import LocationCostmap, MatrixCost
 from ..errors import InvalidInputError
+from ..world import FLOOR_Z_M
 from ..world.floor import FloorPlan, Room, clearance_mask
-from .context import RelationContext
+from .context import PlacedInfo, RelationContext
 from .footprint import placed_footprint
 
 if TYPE_CHECKING:
@@ -39,6 +41,8 @@ if TYPE_CHECKING:
 MODULE = "relations.floor"
 #: Evaluated with the support footprint (rules_on's 3): the floor is the support here.
 ROOM_SCORE = 3.0
+#: The lowest band that blocks an object on the floor, m (above rugs and the floor itself).
+MIN_BLOCKING_HEIGHT_M = 0.05
 
 RULES = """
 (<- (desig-costmap ?d ?cm)
@@ -83,8 +87,11 @@ class FloorRooms:
         ref = self._ctx.reference_on(ref_name, costmap)
         if not isinstance(costmap, LocationCostmap):  # reference_on checked it; for the types
             raise InvalidInputError(f"expected a costmap for reference '{ref.name}'")
-        reach_m = placed_footprint(self._ctx, self._ctx.placed(designator)).reach_m
-        room = self.plan.room(costmap.grid, [ref.center_xy_in_world])
+        placed = self._ctx.placed(designator)
+        reach_m = placed_footprint(self._ctx, placed).reach_m
+        # furniture is what stands in the placed object's way: up to its height (a cup fits
+        # under a table top; a table's legs and the walls block it)
+        room = self.plan.room(costmap.grid, [ref.center_xy_in_world], self._height_m(placed))
         key = (room, round(float(reach_m), 9))
         with self._lock:
             fn = self._functions.get(key)
@@ -95,6 +102,15 @@ class FloorRooms:
                     clear, room.grid, name=f"floor-room-{label}({key[1]:.6g})", score=ROOM_SCORE
                 )
         return fn
+
+    def _height_m(self, placed: PlacedInfo) -> float:
+        """The top (m) of the height band that blocks the placed object: its own height."""
+        types = self._ctx.world.object_types
+        if placed.type is not None and placed.type in types.names:
+            height = float(types.size_m(placed.type)[2])
+        else:
+            height = self._ctx.knowledge.settings.default_placed_size_m
+        return FLOOR_Z_M + max(height, MIN_BLOCKING_HEIGHT_M)
 
 
 def install(resolver: Resolver, ctx: RelationContext) -> None:

@@ -156,7 +156,7 @@ def ground_under(ctx: RelationContext, surface: Surface, points_xy: np.ndarray) 
     heights = []
     for hit in hits:
         if hit.z_m is None or hit.link is None:
-            return Ground(f"nothing under ({hit.x_m:.3f}, {hit.y_m:.3f}) on {surface.name}", top)
+            return Ground(f"nothing under the footprint on {surface.name} (a hole)", top)
         on_surface = hit.link in surfaces and hit.environment == surfaces[hit.link].environment
         if not on_surface and not (hit.environment == surface.environment and hit.link in allowed):
             return Ground(f"rests on {hit.link}, not a surface", top)
@@ -164,8 +164,6 @@ def ground_under(ctx: RelationContext, surface: Surface, points_xy: np.ndarray) 
     spread = max(heights) - min(heights)
     highest = max(heights)  # may be below the top: the lower box of a union
     if spread > FLAT_TOLERANCE_M:
-        return Ground(
-            f"not flat on {surface.name}: heights under it differ by {1000 * spread:.1f} mm",
-            highest,
-        )
+        reason = f"not flat on {surface.name}: heights under it differ by more than 5 mm"
+        return Ground(reason, highest)
     return Ground(None, top if abs(highest - top) <= GROUND_SNAP_M else highest)

@@ -7,10 +7,10 @@
   goes, since relations measure objects from there: for an object whose frame is off its
   centre (a mug, a scanned mesh) the functions are evaluated exactly at that point, as no cell
   centre lies there. Without ``for``, a threshold or a costmap: unknown.
-* ``relations-hold`` (priority 5.2): every relation of the designator holds for the placed
-  object at the pose (:meth:`~.contract.Relation.holds`, the definition ``describe`` uses):
-  a pose the merged costmap accepts but that lies outside a directional relation's cone, or
-  beyond ``near``'s outer radius, is rejected with the relation named.
+* ``relations-hold`` (priority 6.2, after ``collision``): every relation of the designator
+  holds for the placed object at the pose (:meth:`~.contract.Relation.holds`, the definition
+  ``describe`` uses): a pose the merged costmap accepts but that lies outside a directional
+  relation's cone, or beyond ``near``'s outer radius, is rejected with the relation named.
 * ``support`` (priority 6.5, after ``collision``, which rejects most candidates for less):
   a pose on a surface (its ``(on S)``, else the first relation reference's support) keeps the
   placed object's footprint, at the pose's yaw, inside the surface's region, and rests flat on
@@ -37,7 +37,7 @@ from ..pose import Pose
 from .context import PlacedInfo, RelationContext
 from .contract import Subject, subject_at
 from .footprint import placed_footprint
-from .support_check import footprint_inside, ground_under, probe_points
+from .support_check import FLAT_TOLERANCE_M, footprint_inside, ground_under, probe_points
 
 if TYPE_CHECKING:
     from ..costmaps import LocationCostmap
@@ -48,7 +48,8 @@ if TYPE_CHECKING:
 #: them slightly.
 ENVIRONMENT_DEPTH_M = 0.01
 RELATION_THRESHOLD_PRIORITY = 5
-RELATIONS_HOLD_PRIORITY = 5.2
+#: After the collision check, which rejects most candidates for less.
+RELATIONS_HOLD_PRIORITY = 6.2
 COLLISION_PRIORITY = 6
 #: After the collision check: that one rejects most candidates and costs half as much.
 SUPPORT_PRIORITY = 6.5
@@ -87,7 +88,7 @@ def exact_ratio(cm: LocationCostmap, x_m: float, y_m: float) -> float:
 def install(resolver: Resolver, ctx: RelationContext) -> None:
     """Register the relation-threshold and collision validators."""
 
-    def relation_threshold(designator: Designator, candidate: Any) -> Verdict:
+    def relation_threshold(designator: Designator, candidate: Any) -> Verdict | Rejected:
         if not isinstance(candidate, Pose) or designator.get("for") is None:
             return Verdict.UNKNOWN
         placed = ctx.placed(designator)
@@ -106,9 +107,11 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
                 ratio = exact_ratio(cm, x, y)
         except InvalidDistributionError:
             return Verdict.UNKNOWN
-        return Verdict.ACCEPT if ratio > threshold else Verdict.REJECT
+        if ratio > threshold:
+            return Verdict.ACCEPT
+        return Rejected(f"merged costmap value / max at or below {threshold:g}")
 
-    def collision(designator: Designator, candidate: Any) -> Verdict:
+    def collision(designator: Designator, candidate: Any) -> Verdict | Rejected:
         if not isinstance(candidate, Pose) or designator.get("for") is None:
             return Verdict.UNKNOWN
         placed = ctx.placed(designator)
@@ -119,10 +122,12 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         else:
             report = ctx.world.probe_contacts(placed.type, candidate)
         if report.collides("object"):
-            return Verdict.REJECT
+            return Rejected("collides with an object")
         # inside furniture (deeper than semantic-map hulls stick out over their surfaces)
-        deep = any(c.distance_m < -ENVIRONMENT_DEPTH_M for c in report.environment)
-        return Verdict.REJECT if deep else Verdict.ACCEPT
+        deep = [c for c in report.environment if c.distance_m < -ENVIRONMENT_DEPTH_M]
+        if deep:
+            return Rejected(f"more than {1000 * ENVIRONMENT_DEPTH_M:.0f} mm into {deep[0].link}")
+        return Verdict.ACCEPT
 
     def support(designator: Designator, candidate: Any) -> Verdict | Rejected:
         if not isinstance(candidate, Pose):
@@ -140,6 +145,9 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         ground = ground_under(ctx, surface, probe_points(shape, candidate.x, candidate.y, yaw))
         if ground.reason is not None:
             return Rejected(ground.reason)
+        gap = ctx.bottom_z(placed, candidate) - ground.top_z_m
+        if abs(gap) > FLAT_TOLERANCE_M:  # e.g. heights from another yaw's footprint
+            return Rejected(f"rests more than {1000 * FLAT_TOLERANCE_M:.0f} mm off the ground")
         return Verdict.UNKNOWN
 
     def relations_hold(designator: Designator, candidate: Any) -> Verdict | Rejected:

@@ -26,6 +26,7 @@ from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..logic import RuleBase, Substitution, Symbol, unify, walk
+from .context import footprint_of_box
 
 if TYPE_CHECKING:
     from ..pose import Pose
@@ -65,9 +66,9 @@ def supporting_surface_name(world: World, name: str) -> str | None:
     obj = world.object(name)
     if obj.attached_to is not None:
         return None
-    cx, cy, _ = obj.box_in_world.center.position
     bottom = obj.aabb_in_world.min_m[2]
-    surface = world.surface_below(cx, cy, bottom + SUPPORT_TOLERANCE_M)  # not a board above
+    # under its footprint (not only its centre), not a board above it
+    surface = world.surface_under(footprint_of_box(obj.box_in_world), bottom + SUPPORT_TOLERANCE_M)
     if surface is None:
         return None
     if abs(obj.aabb_in_world.min_m[2] - surface.top_z_m) > SUPPORT_TOLERANCE_M:

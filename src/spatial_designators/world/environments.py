@@ -14,6 +14,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 import pybullet
@@ -147,6 +148,16 @@ class Environments:
             h if h is not None else GroundHit(pts[i, 0], pts[i, 1], None, None, None)
             for i, h in enumerate(found)
         ]
+
+    @synchronized
+    def surface_under(self, footprint_xy: Any, below_z_m: float = math.inf) -> Surface | None:
+        """The highest surface under a footprint (see :meth:`SemanticMap.surface_under`)."""
+        best: Surface | None = None
+        for record in self._client.book.environments.values():
+            s = record.semantic_map.surface_under(footprint_xy, below_z_m)
+            if s is not None and (best is None or s.top_z_m > best.top_z_m):
+                best = s
+        return best
 
     def ground_top(self, surface: Surface, points_xy_in_world: np.ndarray) -> float:
         """The height an object with these footprint points rests at on ``surface``, m.

@@ -71,6 +71,8 @@ def mesh_triangles(
         if not isinstance(mesh, trimesh.Trimesh):
             raise ValueError(f"not a triangle mesh ({type(mesh).__name__})")
         triangles = np.asarray(mesh.triangles, dtype=np.float64) * np.asarray(scale, dtype=float)
+        if len(triangles) == 0:
+            raise ValueError("no triangles")
         if not np.all(np.isfinite(triangles)):
             raise ValueError("a vertex coordinate is not finite")
         if triangles.size and np.abs(triangles).max() > MAX_MODEL_LENGTH_M:

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import shapely
@@ -49,6 +49,8 @@ DISC_SEGMENTS = 64
 """Vertices on a disc's rim (a multiple of 4: the +-x and +-y extremes are exact)."""
 SIMPLIFY_M = 1e-4
 """Tolerance with which a region's outline is simplified (collinear vertices merged), m."""
+LEVEL_M = 1e-4
+"""A face whose height varies by at most this is level, m (round-off of its pose)."""
 WELD_M = 1e-5
 """Elements of one link closer than twice this are welded into one polygon, m (boxes that
 share an edge meet only up to the round-off of their origins)."""
@@ -129,7 +131,11 @@ class SurfaceRegion:
 
     def overlaps_area_m2(self, other: SurfaceRegion) -> float:
         """The area (m^2) the two regions share in (x, y)."""
-        return float(self.geometry.intersection(other.geometry).area)
+        return self.overlap_area_m2(other.geometry)
+
+    def overlap_area_m2(self, shape: Any) -> float:
+        """The area (m^2) the region shares with a shapely shape in the world."""
+        return float(self.geometry.intersection(shape).area)
 
     def to_json(self) -> dict[str, Any]:
         """``{"outline": [ring, ...], "holes": [ring, ...]}``, rings as ``[[x, y], ...]`` (m)."""
@@ -158,7 +164,7 @@ def _polygonal(geometry: Any) -> Any:
 # --- elements ----------------------------------------------------------------------------------
 
 
-def _box_top(size_m: Sequence[float], pose_in_world: Pose) -> tuple[Any, float] | None:
+def _box_top(size_m: Sequence[float], pose_in_world: Pose) -> ElementTop | None:
     """The upward face of a box (full ``size_m``) at ``pose_in_world``, with its height."""
     r = rotation_matrix(pose_in_world.orientation)
     axis = int(np.argmax(np.abs(r[2])))
@@ -169,12 +175,11 @@ def _box_top(size_m: Sequence[float], pose_in_world: Pose) -> tuple[Any, float] 
     face = corners[np.isclose(corners[:, axis], sign * 0.5 * float(size_m[axis]))]
     world = transform_points(pose_in_world, face)
     polygon = shapely.MultiPoint(world[:, :2]).convex_hull
-    return polygon, float(world[:, 2].max())
+    z = world[:, 2]
+    return ElementTop(polygon, float(z.max()), float(z.max() - z.min()))
 
 
-def _cylinder_top(
-    radius_m: float, length_m: float, pose_in_world: Pose
-) -> tuple[Any, float] | None:
+def _cylinder_top(radius_m: float, length_m: float, pose_in_world: Pose) -> ElementTop | None:
     """The top disc of an upright cylinder, as an inscribed polygon, with its height."""
     r = rotation_matrix(pose_in_world.orientation)
     if abs(r[2, 2]) < _UP_COS:
@@ -184,10 +189,11 @@ def _cylinder_top(
     angles = np.arange(DISC_SEGMENTS) * (2.0 * math.pi / DISC_SEGMENTS)
     rim = np.column_stack([np.cos(angles), np.sin(angles)]) * radius_m
     rim = np.round(rim, 15) + centre[:2]
-    return Polygon(rim), float(centre[2])
+    spread = 2.0 * radius_m * math.sqrt(max(0.0, 1.0 - r[2, 2] ** 2))  # a tilted disc's rim
+    return ElementTop(Polygon(rim), float(centre[2]) + 0.5 * spread, spread)
 
 
-def _mesh_top(path: Any, scale: Sequence[float], pose_in_world: Pose) -> tuple[Any, float] | None:
+def _mesh_top(path: Any, scale: Sequence[float], pose_in_world: Pose) -> ElementTop | None:
     """The union of a mesh's upward triangles in its top band, with the band's height."""
     from .meshes import mesh_triangles  # trimesh only when a mesh is used
 
@@ -201,11 +207,13 @@ def _mesh_top(path: Any, scale: Sequence[float], pose_in_world: Pose) -> tuple[A
     if len(faces) == 0:
         return None
     top = float(faces[:, :, 2].max())
-    band = faces[faces[:, :, 2].min(axis=1) >= top - SURFACE_BAND_M][:, :, :2]
+    in_band = faces[faces[:, :, 2].min(axis=1) >= top - SURFACE_BAND_M]
+    band, band_z = in_band[:, :, :2], in_band[:, :, 2]
     union = _triangles_area(band)
     if union.is_empty:
         return None
-    return union.simplify(SIMPLIFY_M), top
+    spread = top - float(band_z.min())
+    return ElementTop(union.simplify(SIMPLIFY_M), top, spread)
 
 
 def _triangles_area(triangles_xy: np.ndarray) -> Any:
@@ -239,7 +247,21 @@ def _triangles_area(triangles_xy: np.ndarray) -> Any:
     return shapely.union_all(shapely.polygons(tris))
 
 
-def element_top(geometry: Geometry, pose_in_world: Pose) -> tuple[Any, float] | None:
+class ElementTop(NamedTuple):
+    """The upward face of one collision element.
+
+    Attributes:
+        region: Its outline in the world's x-y (shapely), m.
+        top_z_m: Its highest point, m.
+        spread_m: Its highest minus its lowest point (0 for a level face), m.
+    """
+
+    region: Any
+    top_z_m: float
+    spread_m: float
+
+
+def element_top(geometry: Geometry, pose_in_world: Pose) -> ElementTop | None:
     """The upward region (shapely, world x-y, m) of one collision element and its height (m).
 
     ``pose_in_world`` is the element's frame (link frame times collision origin). None when
@@ -264,15 +286,15 @@ def link_region(link_pose_in_world: Pose, collisions: Iterable[Geometry]) -> Sur
 
     None when no element faces up.
     """
-    tops: list[tuple[Geometry, Any, float]] = []
+    tops: list[tuple[Geometry, ElementTop]] = []
     for g in collisions:
         found = element_top(g, link_pose_in_world @ g.origin_in_link)
         if found is not None:
-            tops.append((g, *found))
+            tops.append((g, found))
     if not tops:
         return None
-    top = max(t for _, _, t in tops)
-    kept = [(g, region) for g, region, t in tops if t >= top - SURFACE_BAND_M]
+    top = max(t.top_z_m for _, t in tops)
+    kept = [(g, t) for g, t in tops if t.top_z_m >= top - SURFACE_BAND_M]
     kinds = {g.kind for g, _ in kept}
     kind: SurfaceShape
     if len(kept) == 1 and kinds == {"box"}:
@@ -284,12 +306,15 @@ def link_region(link_pose_in_world: Pose, collisions: Iterable[Geometry]) -> Sur
     else:
         kind = "union"
     if len(kept) == 1:
-        geometry = kept[0][1]
+        geometry = kept[0][1].region
     else:  # closed by WELD_M: elements that touch (up to round-off) make one polygon
-        grown = [r.buffer(WELD_M, join_style="mitre") for _, r in kept]
+        grown = [t.region.buffer(WELD_M, join_style="mitre") for _, t in kept]
         geometry = shapely.union_all(grown).buffer(-WELD_M, join_style="mitre")
         geometry = geometry.simplify(SIMPLIFY_M)
-    flat = kind != "mesh" and all(t >= top - 1e-4 for _, _, t in tops if t >= top - SURFACE_BAND_M)
+    # level: every kept face level and at the top (not a mesh, a tilted box, a stepped union)
+    flat = kind != "mesh" and all(
+        t.spread_m <= LEVEL_M and t.top_z_m >= top - LEVEL_M for _, t in kept
+    )
     region = SurfaceRegion(geometry, kind, top, flat)
     return None if region.geometry.is_empty else region
 

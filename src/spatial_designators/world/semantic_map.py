@@ -17,6 +17,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 
@@ -32,8 +33,10 @@ from .geometry import (
     transform_points,
 )
 from .regions import (
+    SURFACE_BAND_M,
     SurfaceRegion,
     bounding_rectangle,
+    element_top,
     inward_yaw_rad,
     link_region,
     rectangle_region,
@@ -253,10 +256,20 @@ def _rectangle(name: str, link: EnvironmentLink, environment: str) -> Surface:
 def _surface(name: str, link: EnvironmentLink, environment: str, parent: str | None) -> Surface:
     """The surface of a link: its region, and the rectangle frame of that region."""
     region = link_region(link.pose_in_world, link.collisions)
-    rectangle = _rectangle(name, link, environment)
-    if region is None:  # no upward face (a sphere, a tilted box): its bounding rectangle
-        return replace(rectangle, parent_link=parent)
-    if region.kind == "box":
+    if region is None:
+        raise ModelLoadError(
+            f"surface link '{name}' of {environment} has no upward face (a sphere, a box or"
+            " cylinder tilted more than 10 deg): nothing can rest on it"
+        )
+    if region.kind == "box" and region.flat:  # its own rectangle, not the link's other parts
+        (top_box,) = [
+            g
+            for g in link.collisions
+            if g.kind == "box"
+            and (t := element_top(g, link.pose_in_world @ g.origin_in_link)) is not None
+            and t.top_z_m >= region.top_z_m - SURFACE_BAND_M
+        ]
+        rectangle = _rectangle(name, replace(link, collisions=(top_box,)), environment)
         return replace(rectangle, support_region=region, parent_link=parent)
     centre, yaw, size = bounding_rectangle(region, link.pose_in_world.yaw)
     yaw = normalize_angle(yaw)
@@ -264,6 +277,9 @@ def _surface(name: str, link: EnvironmentLink, environment: str, parent: str | N
         yaw = math.pi
     return Surface(name, centre, yaw, size, region.top_z_m, environment, region, 0, parent)
 
+
+SUPPORT_OVERLAP = 0.25
+"""The share of an object's footprint a surface must cover to support it."""
 
 #: Surfaces sharing less than this area (m^2) do not stand under one another (touching edges).
 LEVEL_OVERLAP_M2 = 1e-4
@@ -373,6 +389,26 @@ class SemanticMap:
                 boxes.append(box_in_geometry.transformed(link.pose_in_world @ g.origin_in_link))
             self._boxes[link_name] = tuple(boxes)
         return self._boxes[link_name]
+
+    def surface_under(self, footprint_xy: Any, below_z_m: float = math.inf) -> Surface | None:
+        """The highest surface under a footprint (a shapely polygon in the world), m.
+
+        The surface's top is at most ``below_z_m`` and its region covers at least
+        :data:`SUPPORT_OVERLAP` of the footprint's area: a plate bridging a counter's gap, or
+        centred over a sink cut-out, still stands on the counter.
+        """
+        area = float(footprint_xy.area)
+        best: Surface | None = None
+        for s in self.surfaces.values():
+            if s.top_z_m > below_z_m or (best is not None and s.top_z_m <= best.top_z_m):
+                continue
+            if area <= 0.0:
+                covered = s.region.contains_shape(footprint_xy)
+            else:
+                covered = s.region.overlap_area_m2(footprint_xy) >= SUPPORT_OVERLAP * area
+            if covered:
+                best = s
+        return best
 
     def surface_below(self, x: float, y: float, below_z_m: float = math.inf) -> Surface | None:
         """Return the highest surface holding (x, y) with its top at most ``below_z_m``, m.

@@ -10,7 +10,7 @@ import math
 import os
 import threading
 from collections.abc import Iterable, Mapping, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..pose import Pose
 from .client import WorldClient
@@ -146,6 +146,10 @@ class World:
     def surface_below(self, x: float, y: float, below_z_m: float = math.inf) -> Surface | None:
         """The highest surface holding world (x, y) with its top at most ``below_z_m``, m."""
         return self._environments.surface_below(x, y, below_z_m)
+
+    def surface_under(self, footprint_xy: Any, below_z_m: float = math.inf) -> Surface | None:
+        """The highest surface covering a quarter of a footprint (shapely), top <= below_z_m."""
+        return self._environments.surface_under(footprint_xy, below_z_m)
 
     def ground_hits(self, points_xy: np.ndarray, from_z_m: float, to_z_m: float) -> list[GroundHit]:
         """What rays from ``from_z_m`` down to ``to_z_m`` at (x, y) meet first, m (furniture)."""
