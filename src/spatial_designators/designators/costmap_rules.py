@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import dataclasses
 import weakref
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
 from ..costmaps import (
@@ -112,6 +112,7 @@ class CostmapSupport:
         self.threshold = DEFAULT_COSTMAP_THRESHOLD
         self._sampler: SamplerPolicy = sampler
         self._auto: AutoSampler | None = None
+        self._explain: Callable[[Designator, LocationCostmap], str | None] | None = None
 
     @property
     def sampler(self) -> SamplerPolicy:
@@ -134,6 +135,15 @@ class CostmapSupport:
                 f"the automatic sampler choice must be callable, got {choose!r}"
             )
         self._auto = choose
+
+    def set_explainer(
+        self, explain: Callable[[Designator, LocationCostmap], str | None] | None
+    ) -> None:
+        """Install what names the cause of a vanished product (None removes it).
+
+        The relation rules install one that names the relations that contradict each other.
+        """
+        self._explain = explain
 
     def choose_sampler(self, designator: Designator) -> SamplerName:
         """The sampler the policy picks for ``designator`` (its ``(sampler ...)`` aside)."""
@@ -184,7 +194,8 @@ class CostmapSupport:
             try:
                 cm.window_matrix  # noqa: B018 - computed here so a vanished product is reported
             except InvalidDistributionError as e:
-                raise NoCandidatesError(f"costmap: {e}") from e
+                cause = self._explain(designator.first(), cm) if self._explain else None
+                raise NoCandidatesError(f"costmap: {cause or e}") from e
         return cm
 
     def sampler_for(self, designator: Designator) -> Sampler:

@@ -22,7 +22,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ..costmaps import LocationCostmap
-from ..errors import InvalidInputError
+from ..errors import InvalidDistributionError, InvalidInputError, SpatialDesignatorError
 from ..logic import RuleBase, Substitution, Symbol, to_python, walk
 from ..typing import SamplerName
 from . import rules_floor, rules_on, rules_placed, rules_table_setting, validators
@@ -78,6 +78,54 @@ def _key_and_value(args: tuple[Any, ...], s: Substitution) -> tuple[str, Any]:
     return key.name, to_python(walk(args[1], s))
 
 
+def _vanishes(cm: LocationCostmap, functions: list[Any]) -> bool:
+    """Whether the product of ``functions`` over ``cm``'s grid is zero everywhere."""
+    probe = LocationCostmap(cm.grid)
+    for fn in functions:
+        probe.add_function(fn)
+    try:
+        probe.window_matrix  # noqa: B018 - computing it tells whether the product vanishes
+    except InvalidDistributionError:
+        return True
+    return False
+
+
+def explain_vanished(
+    ctx: RelationContext, designator: Designator, cm: LocationCostmap
+) -> str | None:
+    """Name the relations whose product vanished, or None.
+
+    One with no room on its own (with the support and the other non-relation factors), else
+    the first pair that contradicts.
+
+    Only runs when a designator's costmap is already zero everywhere (a few products).
+    """
+    parts: list[tuple[str, list[Any]]] = []
+    for key, value in designator.properties:
+        relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+        if relation is None:
+            continue
+        try:
+            fns = list(relation.functions(ctx, relation.references(value), designator, cm))
+        except SpatialDesignatorError:
+            return None
+        text = f"({key} {' '.join(map(str, relation.references(value)))})"
+        parts.append((text, fns))
+    if not parts:
+        return None
+    own = {fn.name for _, fns in parts for fn in fns}
+    base = [fn for fn in cm.functions if fn.name not in own]
+    for text, fns in parts:
+        if _vanishes(cm, base + fns):
+            others = ", ".join(fn.name for fn in base) or "nothing else"
+            return f"{text} leaves no room with {others} (its product with them is zero)"
+    for i, (text_a, fns_a) in enumerate(parts):
+        for text_b, fns_b in parts[i + 1 :]:
+            if _vanishes(cm, base + fns_a + fns_b):
+                return f"{text_a} and {text_b} contradict: their product is zero everywhere"
+    return None
+
+
 def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
     """Install the relation modules, validators and automatic sampler choice into ``resolver``."""
     rb = resolver.rule_base
@@ -115,3 +163,4 @@ def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
     rules_placed.install(resolver, ctx)
     validators.install(resolver, ctx)
     resolver.costmaps.set_auto_sampler(lambda d: choose_sampler(ctx, d))
+    resolver.costmaps.set_explainer(lambda d, cm: explain_vanished(ctx, d, cm))
