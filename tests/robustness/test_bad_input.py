@@ -170,13 +170,16 @@ def test_bad_seeds(world, seed):
     [
         (
             f"((left-of plate-1) (right-of plate-1) (for fork-1) (on {ISLAND}))",
-            ["left-of-plate-1", "right-of-plate-1"],
+            ["left-of-plate-1", "right-of-plate-1", "(left-of plate-1) and (right-of plate-1)"],
         ),
         (
             "((in-front-of plate-1) (behind plate-1) (near plate-1) (for cup-2))",
-            ["behind-plate-1", "in-front-of-plate-1"],
+            ["behind-plate-1", "in-front-of-plate-1", "(in-front-of plate-1) and (behind"],
         ),
-        ("((near plate-1) (far-from plate-1) (for fork-1))", ["near-max-plate-1", "far-from"]),
+        (
+            "((near plate-1) (far-from plate-1) (for fork-1))",
+            ["near-max-plate-1", "far-from", "(near plate-1) and (far-from plate-1) contradict"],
+        ),
         ("((near plate-1) (on table_surface) (for fork-1))", ["on-table_surface"]),
     ],
 )

@@ -195,7 +195,8 @@ class CostmapSupport:
                 cm.window_matrix  # noqa: B018 - computed here so a vanished product is reported
             except InvalidDistributionError as e:
                 cause = self._explain(designator.first(), cm) if self._explain else None
-                raise NoCandidatesError(f"costmap: {cause or e}") from e
+                text = f"{cause}; {e}" if cause else str(e)
+                raise NoCandidatesError(f"costmap: {text}") from e
         return cm
 
     def sampler_for(self, designator: Designator) -> Sampler:
