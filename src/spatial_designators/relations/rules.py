@@ -61,8 +61,15 @@ def choose_sampler(ctx: RelationContext, designator: Designator) -> SamplerName:
 
 
 def install_relation(resolver: Resolver, ctx: RelationContext, relation: Relation) -> None:
-    """Add one relation to the context's registry and declare its key to the resolver."""
-    new_key = relation.key not in ctx.relations
+    """Add one relation to the context's registry and declare its key to the resolver.
+
+    Raises:
+        InvalidInputError: not a :class:`~.contract.Relation`, or one without a key.
+        DuplicateRelationError: the same relation is registered already.
+    """
+    if not isinstance(relation, Relation):
+        raise InvalidInputError(f"not a Relation: {relation!r}")
+    new_key = getattr(relation, "key", None) not in ctx.relations
     ctx.relations.add(relation)
     if new_key:
         resolver.rule_base.add(f"(relation-key {relation.key})", module=MODULE)
