@@ -3,13 +3,35 @@
 from __future__ import annotations
 
 from .contract import Relation
+from .rules_between import Between
 from .rules_directional import Behind, InFrontOf, LeftOf, RightOf
 from .rules_distance import FarFrom, Near
+from .rules_proximity import AwayFrom, NextTo
 
-BUILTIN_KEYS = ("left-of", "right-of", "in-front-of", "behind", "near", "far-from")
+BUILTIN_KEYS = (
+    "left-of",
+    "right-of",
+    "in-front-of",
+    "behind",
+    "near",
+    "far-from",
+    "next-to",
+    "away-from",
+    "between",
+)
 """The keys of :func:`default_relations`."""
 
 
 def default_relations() -> list[Relation]:
     """New instances of the built-in relations."""
-    return [LeftOf(), RightOf(), InFrontOf(), Behind(), Near(), FarFrom()]
+    return [
+        LeftOf(),
+        RightOf(),
+        InFrontOf(),
+        Behind(),
+        Near(),
+        FarFrom(),
+        NextTo(),
+        AwayFrom(),
+        Between(),
+    ]
