@@ -235,8 +235,12 @@ class AwayFrom(Relation):
         )
 
     def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
-        """``soft_at_least(distance, r_max of near)``."""
+        """``min(soft_at_least(distance, r_max of near), 1 - next-to's score)``.
+
+        The negation of both: a fork beside a long box can be farther than near's radius
+        (sizes are a rectangle's smaller side) and still next to it; then it is not away.
+        """
         name = refs[0]
         r = radii_for(ctx, "near", name, subject.placed)
         d = math.dist(subject.centre_xy_in_world, ctx.reference(name).center_xy_in_world)
-        return soft_at_least(d, r.max_m)
+        return min(soft_at_least(d, r.max_m), 1.0 - NextTo().score(ctx, refs, subject))
