@@ -10,12 +10,16 @@ ratio to the rectangular ``plate_ms`` of the same run (goal <= 1.5); and a mug l
 that lowest board (``shelf_relation_ms``) with its ratio to the same designator on the island
 (``island_relation_ms``). ``*_cold_ms`` resolve on a fresh reasoner each time (no eroded region
 or raster cached by an earlier call), with ``*_cold_ratio`` to ``plate_cold_ms``. Run:
-``python bench/resolve.py``.
+``python bench/resolve.py``. Issue 14's relations (``between_ms``, ``next_to_ms``,
+``facing_ms``, ``on_object_ms``, ``in_ms``) resolve on the island with two plates, a tray and a
+PR2, each with its ratio to ``plate_ms``; ``relations_plate_ms`` is the plate designator in that
+scene.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import statistics
 import time
 from pathlib import Path
@@ -33,6 +37,19 @@ DESIGNATORS = {
     "knife": f"((right-of plate-1) (near plate-1) (for knife-1) (on {ISLAND}))",
     "far": f"((right-of plate-1) (far-from plate-1) (for plate-2) (on {ISLAND}))",
 }
+#: Issue 14's relations on the island, with more objects (``RELATION_OBJECTS``) and a robot.
+RELATIONS = {
+    "between": "((between plate-1 plate-3) (for cup-1))",
+    "next_to": "((next-to plate-1) (for cup-1))",
+    "facing": f"((on {ISLAND}) (facing robot) (for mug-1))",
+    "on_object": "((on plate-1) (for cup-1))",
+    "in": "((in tray-1) (for cup-1))",
+}
+RELATION_OBJECTS = [
+    {"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]},
+    {"name": "plate-3", "type": "plate", "position": [-1.0, 2.1]},
+    {"name": "tray-1", "type": "tray", "position": [-1.1, 0.9]},
+]
 SCENES = Path(__file__).resolve().parent.parent / "tests" / "data" / "issue13"
 #: key -> (scene file, the reference cup's position and surface or None, designator)
 FURNITURE = {
@@ -141,6 +158,18 @@ def main() -> None:
         r = SpatialReasoner(island, seed=0)
         out["island_relation_ms"] = round(median_ms(lambda: r.resolve(ISLAND_RELATION)), 3)
     out["shelf_relation_ratio"] = round(out["shelf_relation_ms"] / out["island_relation_ms"], 3)
+    relation_scene = {
+        "environment": "kitchen",
+        "objects": RELATION_OBJECTS,
+        "robot": {"type": "pr2", "base": [0.0, 1.5, math.pi]},
+    }
+    with load_scene(relation_scene, visual_shapes=False) as relation_world:
+        r = SpatialReasoner(relation_world, seed=0)
+        plate = f"((on {ISLAND}) (context table-setting) (object-count 4) (for plate-2))"
+        out["relations_plate_ms"] = round(median_ms(lambda: r.resolve(plate)), 3)
+        for key, description in RELATIONS.items():
+            out[f"{key}_ms"] = round(median_ms(lambda d=description: r.resolve(d)), 3)
+            out[f"{key}_ratio"] = round(out[f"{key}_ms"] / out["plate_ms"], 3)
     out["targets_ms"] = {"each_designator": 5.0, "six_cutlery": 50.0}
     out["targets_ratio"] = {
         "round_table": 1.5,
