@@ -7,6 +7,7 @@ from .rules_between import Between
 from .rules_directional import Behind, InFrontOf, LeftOf, RightOf
 from .rules_distance import FarFrom, Near
 from .rules_proximity import AwayFrom, NextTo
+from .rules_stacking import OnObject
 
 BUILTIN_KEYS = (
     "left-of",
@@ -18,6 +19,7 @@ BUILTIN_KEYS = (
     "next-to",
     "away-from",
     "between",
+    "on",
 )
 """The keys of :func:`default_relations`."""
 
@@ -34,4 +36,5 @@ def default_relations() -> list[Relation]:
         NextTo(),
         AwayFrom(),
         Between(),
+        OnObject(),
     ]

@@ -37,7 +37,7 @@ MODULE = "relations"
 #: The built-in relations' keys (custom ones join the context's registry).
 RELATION_KEYS = BUILTIN_KEYS
 #: Keys that make the location a costmap sample.
-PLACEMENT_KEYS = (*RELATION_KEYS, "on", "side", "context", "object-count")
+PLACEMENT_KEYS = tuple(dict.fromkeys((*RELATION_KEYS, "on", "side", "context", "object-count")))
 
 RULES = """
 (<- (desig-costmap ?d ?cm)

@@ -47,6 +47,9 @@ if TYPE_CHECKING:
 #: mesh hulls stand a few millimetres above their surface boxes, so resting objects overlap
 #: them slightly.
 ENVIRONMENT_DEPTH_M = 0.01
+#: Overlap with another object (m) beyond which a probe collides: pybullet's 1 mm collision
+#: margin on the probe's hull, plus 0.5 mm of round-off.
+PROBE_OBJECT_DEPTH_M = 0.0015
 RELATION_THRESHOLD_PRIORITY = 5
 #: After the collision check, which rejects most candidates for less.
 RELATIONS_HOLD_PRIORITY = 6.2
@@ -119,9 +122,13 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
             return Verdict.UNKNOWN
         if placed.in_world and placed.name is not None:
             report = ctx.world.contacts(placed.name, candidate)
+            hits = report.collides("object")
         else:
+            # a probe is the type's convex hull, which pybullet inflates by its 1 mm margin: an
+            # object resting exactly on another (a mug on a plate) reads 1 mm deep
             report = ctx.world.probe_contacts(placed.type, candidate)
-        if report.collides("object"):
+            hits = any(c.distance_m < -PROBE_OBJECT_DEPTH_M for c in report.objects)
+        if hits:
             return Rejected("collides with an object")
         # inside furniture (deeper than semantic-map hulls stick out over their surfaces)
         deep = [c for c in report.environment if c.distance_m < -ENVIRONMENT_DEPTH_M]
