@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .contract import Relation
+from .rules_alignment import AlignedWith, Facing
 from .rules_between import Between
 from .rules_directional import Behind, InFrontOf, LeftOf, RightOf
 from .rules_distance import FarFrom, Near
@@ -19,6 +20,8 @@ BUILTIN_KEYS = (
     "next-to",
     "away-from",
     "between",
+    "aligned-with",
+    "facing",
     "on",
 )
 """The keys of :func:`default_relations`."""
@@ -36,5 +39,7 @@ def default_relations() -> list[Relation]:
         NextTo(),
         AwayFrom(),
         Between(),
+        AlignedWith(),
+        Facing(),
         OnObject(),
     ]

@@ -208,12 +208,14 @@ def placed_yaws(ctx: RelationContext, designator: Designator, surface: Surface) 
     sight), or, with no relation, about each edge of ``surface``.
     """
     placed = ctx.placed(designator)
-    if placed.rotationally_symmetric or not placed.orientation_matters:
+    if placed.rotationally_symmetric:
+        return [0.0]
+    if any(key in TURNING_KEYS for key in designator.property_keys()):  # a mug turned by facing
+        return [k * 2.0 * math.pi / ANY_YAW_SAMPLES for k in range(ANY_YAW_SAMPLES)]
+    if not placed.orientation_matters:
         return [0.0]
     s = ctx.knowledge.settings
     offsets = yaw_offsets(s.relation_orientation_samples, s.relation_orientation_step_rad)
-    if any(key in TURNING_KEYS for key in designator.property_keys()):
-        return [k * 2.0 * math.pi / ANY_YAW_SAMPLES for k in range(ANY_YAW_SAMPLES)]
     references = ctx.locating_references(designator)  # each once: ``(near R)`` may repeat
     bases = [reference_base_yaw(ctx, name, designator) for name in references]
     if not bases:
