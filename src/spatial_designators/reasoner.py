@@ -50,7 +50,7 @@ class Placement:
     Attributes:
         pose_in_world: Where the placed object's frame goes, m / quaternion (x, y, z, w).
         support: The surface under the pose, the object it is stacked on (``(on OBJECT)``),
-            or None.
+            the container it is in (``(in C)``: an object or a link), or None.
         base: When reachability was checked: the robot base pose ``(x, y, yaw)`` (m, rad)
             from which the pose is reached.
         arm: When reachability was checked: the arm's name in the robot's spec (the PR2:
@@ -287,12 +287,13 @@ class SpatialReasoner:
         The support is the highest surface whose region holds the pose's (x, y) and whose top
         is at most 1 cm above the placed object's lowest point (the pose itself without a known
         type): a pose on a shelf's lower board names that board, one on the floor under a
-        table names none. A pose ``(on OBJECT)`` names that object.
+        table names none. A pose ``(on OBJECT)`` names that object, one ``(in C)`` the container.
         """
         notes = self.notes(designator, pose) if designator is not None else {}
-        on = designator.get("on") if designator is not None else None
-        if isinstance(on, str) and on in self.world.object_names:  # stacked: (on OBJECT)
-            return Placement(pose, on, **notes)
+        for key in ("on", "in"):  # stacked on an object, in a container
+            holder = designator.get(key) if designator is not None else None
+            if isinstance(holder, str) and holder not in self.world.surfaces:
+                return Placement(pose, holder, **notes)
         bottom = pose.z
         if designator is not None:
             bottom = self.context.bottom_z(self.context.placed(designator), pose)

@@ -24,14 +24,14 @@ ISLAND_TOP_M = 0.861
 
 @pytest.fixture(scope="module")
 def models(tmp_path_factory):
-    """A round jar (cylinder mesh, d 0.12 m), a long tray (box mesh) and a URDF block."""
+    """A round jar (cylinder mesh, d 0.12 m), a long slab (box mesh) and a URDF block."""
     import trimesh
 
     folder = tmp_path_factory.mktemp("models")
     jar = trimesh.creation.cylinder(radius=0.06, height=0.08, sections=48)
     jar.apply_translation((0.03, -0.02, 0.04))  # frame off centre, bottom at z = 0, like YCB
     jar.export(folder / "jar.stl")
-    trimesh.creation.box(extents=(0.3, 0.1, 0.05)).export(folder / "tray.stl")
+    trimesh.creation.box(extents=(0.3, 0.1, 0.05)).export(folder / "slab.stl")
     (folder / "block.urdf").write_text(
         '<robot name="block"><link name="base"><collision><geometry>'
         '<box size="0.1 0.1 0.1"/></geometry></collision></link></robot>'
@@ -45,12 +45,12 @@ def scene_file(models):
         "environment": "kitchen",
         "object_types": {
             "jar": {"mesh": str(models / "jar.stl")},
-            "tray": {"mesh": str(models / "tray.stl"), "mass_kg": 0.5},
+            "slab": {"mesh": str(models / "slab.stl"), "mass_kg": 0.5},
             "block": {"urdf": str(models / "block.urdf")},
         },
         "objects": [
             {"name": "jar-1", "type": "jar", "position": [-1.0, 1.5]},
-            {"name": "tray-1", "type": "tray", "position": [-1.0, 2.2]},
+            {"name": "slab-1", "type": "slab", "position": [-1.0, 2.2]},
         ],
     }
     path = models / "scene.json"
@@ -81,13 +81,13 @@ def test_world_types_get_entries_derived_from_their_geometry(world):
     kb = Knowledge.default()
     derived = knowledge_for_world(kb, world)
     default = kb.object_type("default", allow_default=True)
-    jar, tray, block = (derived.object_type(n) for n in ("jar", "tray", "block"))
+    jar, slab, block = (derived.object_type(n) for n in ("jar", "slab", "block"))
     assert jar.shape == "circle" and jar.rotationally_symmetric
     assert jar.nominal_extents_m == pytest.approx((0.12, 0.12, 0.08), abs=1e-3)
-    assert tray.shape == "rectangle" and not tray.rotationally_symmetric
-    assert tray.nominal_extents_m == pytest.approx((0.3, 0.1, 0.05))
+    assert slab.shape == "rectangle" and not slab.rotationally_symmetric
+    assert slab.nominal_extents_m == pytest.approx((0.3, 0.1, 0.05))
     assert block.shape == "rectangle" and block.nominal_extents_m == pytest.approx((0.1,) * 3)
-    for info in (jar, tray, block):
+    for info in (jar, slab, block):
         assert info.padding_m == default.padding_m
         assert info.relation_threshold == default.relation_threshold
         assert not info.from_default
@@ -123,13 +123,13 @@ def test_a_reasoner_with_the_derived_knowledge_places_declared_types(world):
     assert on.support == ISLAND
     lowest = world.object_types.shape("jar").points_in_object[:, 2].min()
     assert on.pose_in_world.z + lowest == pytest.approx(ISLAND_TOP_M, abs=1e-3)
-    near = reasoner.resolve("((near jar-1) (for tray-2))").solutions[0]
-    world.add_object("tray-2", "tray", near.pose_in_world)
+    near = reasoner.resolve("((near jar-1) (for slab-2))").solutions[0]
+    world.add_object("slab-2", "slab", near.pose_in_world)
     try:
-        assert "near" in describe(world, "tray-2", "jar-1", knowledge=kb)
-        assert not world.contacts("tray-2").collides("object")
+        assert "near" in describe(world, "slab-2", "jar-1", knowledge=kb)
+        assert not world.contacts("slab-2").collides("object")
     finally:
-        world.remove_object("tray-2")
+        world.remove_object("slab-2")
 
 
 def _resolve_json(capsys, scene, designator):
@@ -150,9 +150,9 @@ def test_cli_resolves_on_for_a_declared_type(scene_file, world, capsys):
 @pytest.mark.parametrize(
     ("designator", "reference", "placed"),
     [
-        ("((near jar-1) (for tray-2))", "jar-1", "tray"),
-        ("((near tray-1) (for jar-2))", "tray-1", "jar"),
-        (f"((right-of tray-1) (near tray-1) (for block-1) (on {ISLAND}))", "tray-1", "block"),
+        ("((near jar-1) (for slab-2))", "jar-1", "slab"),
+        ("((near slab-1) (for jar-2))", "slab-1", "jar"),
+        (f"((right-of slab-1) (near slab-1) (for block-1) (on {ISLAND}))", "slab-1", "block"),
     ],
 )
 def test_cli_relations_to_and_for_declared_types(

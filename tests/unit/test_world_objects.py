@@ -160,16 +160,16 @@ def test_mesh_type_rests_by_its_geometry(tmp_path, kitchen):
 
 
 def test_custom_urdf_type(tmp_path, kitchen):
-    urdf = tmp_path / "tray.urdf"
+    urdf = tmp_path / "crate.urdf"
     urdf.write_text(
-        '<robot name="tray"><link name="tray"><inertial><mass value="0.5"/>'
+        '<robot name="crate"><link name="crate"><inertial><mass value="0.5"/>'
         '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>'
         '<collision><origin xyz="0 0 0.01"/><geometry><box size="0.4 0.3 0.02"/></geometry>'
         "</collision></link></robot>"
     )
-    kitchen.object_types.register_urdf("tray", urdf)
-    obj = kitchen.add_object("t", "tray", (-2.5, -1.2))
+    kitchen.object_types.register_urdf("crate", urdf)
+    obj = kitchen.add_object("t", "crate", (-2.5, -1.2))
     assert obj.pose_in_world.z == pytest.approx(0.75)
     assert obj.aabb_in_world.max_m[2] == pytest.approx(0.77)
     with pytest.raises(InvalidInputError):
-        kitchen.object_types.register_urdf("tray", urdf)
+        kitchen.object_types.register_urdf("crate", urdf)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from .contract import Relation
 from .rules_alignment import AlignedWith, Facing
 from .rules_between import Between
+from .rules_containment import In
 from .rules_directional import Behind, InFrontOf, LeftOf, RightOf
 from .rules_distance import FarFrom, Near
 from .rules_proximity import AwayFrom, NextTo
@@ -23,6 +24,7 @@ BUILTIN_KEYS = (
     "aligned-with",
     "facing",
     "on",
+    "in",
 )
 """The keys of :func:`default_relations`."""
 
@@ -42,4 +44,5 @@ def default_relations() -> list[Relation]:
         AlignedWith(),
         Facing(),
         OnObject(),
+        In(),
     ]

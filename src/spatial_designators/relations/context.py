@@ -168,7 +168,7 @@ class RelationContext:
         on = single(designator, "on")
         if on is not None and str(on) in self.world.surfaces:
             return self.surface(str(on))
-        if on is not None:  # (on OBJECT): stacked, no surface
+        if on is not None or single(designator, "in") is not None:  # stacked, in a container
             return None
         for ref in self.locating_references(designator):
             return self.reference(ref).support

@@ -50,6 +50,7 @@ RULES = """
     (support-relation ?relation)
     (not (reference-support ?ref ?_))
     (not (desig-prop ?d (on ?_)))
+    (not (desig-prop ?d (in ?_)))
     (costmap ?cm)
     (costmap-add-function ?_ (floor-room ?ref ?d ?cm) ?cm))
 """

@@ -65,6 +65,7 @@ RULES = """
     (desig-prop ?d (?relation ?ref))
     (support-relation ?relation)
     (not (desig-prop ?d (on ?_)))
+    (not (desig-prop ?d (in ?_)))
     (reference-support ?ref ?surface)
     (costmap ?cm)
     (costmap-add-function ?_ (surface-footprint ?surface ?d) ?cm)
@@ -74,6 +75,7 @@ RULES = """
     (support-relation ?relation)
     (not (reference-support ?ref ?_))
     (not (desig-prop ?d (on ?_)))
+    (not (desig-prop ?d (in ?_)))
     (costmap ?cm)
     (costmap-add-height-generator (floor-height ?d) ?cm))
 """

@@ -1,7 +1,8 @@
 """Known household-object types: type name -> model file (URDF or mesh) and its geometry.
 
-The built-in tableware (plate, cup, mug, bowl, fork, knife, spoon) are URDFs of primitive shapes
-shipped in ``spatial_designators/data/urdf``. A registry is an ordinary object (no global
+The built-in tableware (plate, cup, mug, bowl, fork, knife, spoon, and a tray with an interior:
+:mod:`.containers`) and clutter (cereal, bottle) are URDFs of primitive shapes shipped in
+``spatial_designators/data/urdf``. A registry is an ordinary object (no global
 registry): each :class:`~spatial_designators.world.World` owns one, and users register their
 own types on it from a URDF or a mesh (STL/OBJ, collided with as its convex hull).
 
@@ -43,6 +44,7 @@ BUILTIN_TYPES: tuple[str, ...] = (
     "spoon",
     "cereal",
     "bottle",
+    "tray",
 )
 
 
@@ -147,7 +149,7 @@ class ObjectTypeRegistry:
 
     @classmethod
     def with_builtin_types(cls) -> ObjectTypeRegistry:
-        """Return a registry of the shipped tableware: plate, cup, mug, bowl, fork, knife, spoon."""
+        """Return a registry of the shipped types (:data:`BUILTIN_TYPES`)."""
         folder = data_urdf_dir()
         return cls(ObjectType(n, urdf_path=folder / f"{n}.urdf") for n in BUILTIN_TYPES)
 

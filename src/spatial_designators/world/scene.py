@@ -6,7 +6,8 @@ Format (paths are relative to the scene file, or to ``base_dir`` for a dict)::
       "environment": "kitchen" | "path/to/environment.urdf",
       "packages": {"iai_kitchen": "path/to/iai_kitchen"},          (optional)
       "object_types": {"ycb_mug": {"mesh": "025_mug.stl", "mass_kg": 0.2},
-                       "tray": {"urdf": "tray.urdf"}},              (optional)
+                       "crate": {"urdf": "crate.urdf"}},            (optional)
+      "containers": ["drawer_link", "sink_area_sink"],              (optional)
       "robot": {"type": "pr2", "base": [x, y, yaw],
                 "torso_height_m": 0.2, "joint_positions": {...}},   (optional)
       "objects": [{"name": "plate-1", "type": "plate",
@@ -18,7 +19,9 @@ Format (paths are relative to the scene file, or to ``base_dir`` for a dict)::
 
 ``position: [x, y]`` rests the object on the highest surface whose rectangle contains (x, y)
 (or on ``surface`` when given); with no surface there it rests on the floor (z = 0).
-``[x, y, z]`` puts the object's frame there. ``robot.type`` is a type of
+``[x, y, z]`` puts the object's frame there. ``containers`` names environment links that are
+containers for ``(in LINK)`` (a drawer, a sink basin): each must be a link of the environment
+whose geometry has an interior (:mod:`.containers`). ``robot.type`` is a type of
 :mod:`spatial_designators.robot.specs` (default: the first built-in one);
 ``torso_height_m`` (m) sets that robot spec's ``torso_joint``, ``joint_positions`` any joint by
 its URDF name. Every error is a :class:`SceneFileError` whose
@@ -73,6 +76,7 @@ _TOP_KEYS = (
     "object_types",
     "robot",
     "objects",
+    "containers",
     "allow_overlaps",
     "description",
 )
@@ -182,6 +186,7 @@ def load_scene(
     world = World(visual_shapes=visual_shapes)
     try:
         _environment(world, data["environment"], packages, root)
+        _containers(world, data.get("containers", []))
         _object_types(world, _object(data.get("object_types", {}), "object_types"), root)
         if data.get("robot") is not None:
             _robot(world, _object(data["robot"], "robot"))
@@ -214,6 +219,21 @@ def _environment(world: World, value: Any, packages: dict[str, str], root: Path)
         world.add_environment(name if name == "kitchen" else path, packages)
     except ModelLoadError as e:
         raise SceneFileError("environment", str(e)) from e
+
+
+def _containers(world: World, value: Any) -> None:
+    """Declare the scene's container links (:func:`.containers.declare_container_links`)."""
+    from .containers import declare_container_links
+
+    if not isinstance(value, list):
+        raise SceneFileError("containers", f"must be a list of link names, got {_short(value)}")
+    for i, name in enumerate(value):
+        where = f"containers[{i}]"
+        link = _string(name, where)
+        try:
+            declare_container_links(world, [link])
+        except SpatialDesignatorError as e:
+            raise SceneFileError(where, str(e)) from e
 
 
 _TYPE_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
