@@ -48,7 +48,7 @@ class Described(frozenset[str]):
 def describe(
     world: World,
     a: str,
-    b: str,
+    b: str | tuple[float, float],
     *more: str,
     knowledge: Knowledge | None = None,
     viewpoint: object | None = None,
@@ -59,7 +59,7 @@ def describe(
     Args:
         world: The world the objects are in.
         a: The object described (as if it were the placed object).
-        b: The (first) reference object.
+        b: The (first) reference object (``"robot"`` or a point ``(x, y)`` for ``facing``).
         *more: Further references, for relations of higher arity (``between``: one more).
         knowledge: Sizes, paddings and thresholds (default knowledge base).
         viewpoint: Optional viewer (object name, ``"robot"`` or ``(x, y)``) for the
@@ -81,17 +81,28 @@ def describe(
 
         relations = RelationRegistry(default_relations())
     ctx.relations = relations
+    objects_only = True
     for name in refs:
+        if name == "robot" or isinstance(name, tuple):  # (facing robot), (facing (x y))
+            objects_only = False
+            continue
         ctx.reference(name)  # exists, or the error lists the objects
     ctx.reference(a)
     subject = subject_of(ctx, a, viewpoint)
     held: list[str] = []
+    args: Any = refs[0] if len(refs) == 1 else refs
     for relation in relations:
         if relation.arity != len(refs) or relation.key in held:
             continue
-        if not relation.applies(ctx, refs[0] if len(refs) == 1 else refs):
+        if not relation.applies(ctx, args):
             continue
-        args: Any = refs[0] if len(refs) == 1 else refs
-        if relation.holds(ctx, relation.references(args), subject):
+        try:
+            parsed = relation.references(args)
+            holds = relation.holds(ctx, parsed, subject)
+        except InvalidInputError:
+            if objects_only:
+                raise
+            continue  # a relation that takes objects only, asked about the robot or a point
+        if holds:
             held.append(relation.key)
     return Described(held)
