@@ -225,3 +225,32 @@ def test_a_relation_needs_a_key_and_its_arity(island):
         reasoner.register_relation(cast(Any, object()))
     with pytest.raises(InvalidInputError, match="takes 1 reference"):
         reasoner.resolve("((near plate-1 plate-1) (for cup-9))")
+
+
+def test_between_two_plates_in_a_row_with_a_cup(island):
+    """The issue's combination: between plate-1 and plate-2 (y 1.2 and 2.0 at x -1.0), on the
+    row of cup-1 (at (-1.0, 2.5); the island's closest edge to it is the back, so the row runs
+    along y at x = -1.0, within 0.03 m)."""
+    for name, y in (("plate-8", 1.2), ("plate-9", 2.0)):
+        island.add_object(name, "plate", (-1.0, y))
+    island.add_object("cup-7", "cup", (-1.0, 2.5))
+    island.move_object("plate-1", (-1.3, 0.7))
+    try:
+        for seed in range(5):
+            reasoner = SpatialReasoner(island, seed=seed)
+            d = "((between plate-8 plate-9) (aligned-with cup-7) (for cup-3))"
+            pose = reasoner.resolve(d).solutions[0].pose_in_world
+            # clear of each plate by its half size and padding plus the cup's half size
+            clear = 0.13 + 0.005 + 0.04
+            assert 1.2 + clear - 1e-6 <= pose.y <= 2.0 - clear + 1e-6, (seed, pose)
+            assert abs(pose.x + 1.0) <= 0.03 + 1e-6, (seed, pose)
+            island.add_object("cup-3", "cup", pose)
+            try:
+                assert "between" in describe(island, "cup-3", "plate-8", "plate-9")
+                assert "aligned-with" in describe(island, "cup-3", "cup-7")
+            finally:
+                island.remove_object("cup-3")
+    finally:
+        for name in ("plate-8", "plate-9", "cup-7"):
+            island.remove_object(name)
+        island.move_object("plate-1", ISLAND_PLATE_XY)
