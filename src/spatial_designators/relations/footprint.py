@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..costmaps.generators import yaw_offsets
+from .orientation import edge_yaws_rad
 from .rules_placed import reference_base_yaw
 
 if TYPE_CHECKING:
@@ -219,5 +220,5 @@ def placed_yaws(ctx: RelationContext, designator: Designator, surface: Surface) 
     references = ctx.locating_references(designator)  # each once: ``(near R)`` may repeat
     bases = [reference_base_yaw(ctx, name, designator) for name in references]
     if not bases:
-        bases = surface.edge_yaws_rad()
+        bases = edge_yaws_rad(surface)
     return [b + d for b in bases for d in offsets]

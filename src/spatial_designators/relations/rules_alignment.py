@@ -3,7 +3,7 @@
 ``(aligned-with R)`` (a row of cups, cutlery in a row): the same yaw as R, and on the **row
 line** through R's centre (the centre of its bounding box) parallel to the edge of R's support
 closest to R. That edge is the one the directional relations' viewer stands at
-(:meth:`~spatial_designators.world.Surface.viewer_yaw_rad` at R's centre: the viewer faces
+(:func:`~.orientation.viewer_yaw_rad` at R's centre: the viewer faces
 into the support, the row runs across the viewer's line of sight, so ``left-of`` and
 ``right-of`` R lie along it). A reference on no surface is seen from the world's front, as by
 the directional relations (a viewer facing world +x): its row runs along world y.
@@ -51,6 +51,7 @@ from ..errors import InvalidInputError
 from ..pose import Quaternion, normalize_angle, quaternion_from_yaw
 from .context import ReferenceInfo, RelationContext
 from .contract import Relation, Subject, angle_between, soft_at_most
+from .orientation import viewer_yaw_rad
 from .properties import single
 from .rules_directional import viewer_xy
 
@@ -76,7 +77,9 @@ def row_normal(ref: ReferenceInfo) -> tuple[float, float]:
     The viewer stands at the edge of ``ref``'s support closest to its centre, facing into the
     support (world +x for a reference on no surface); the row runs across that direction.
     """
-    viewer_yaw = 0.0 if ref.support is None else ref.support.viewer_yaw_rad(*ref.center_xy_in_world)
+    viewer_yaw = (
+        0.0 if ref.support is None else viewer_yaw_rad(ref.support, *ref.center_xy_in_world)
+    )
     return (math.cos(viewer_yaw), math.sin(viewer_yaw))
 
 

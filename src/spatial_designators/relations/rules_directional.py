@@ -29,6 +29,7 @@ from ..errors import InvalidInputError
 from .context import RelationContext
 from .contract import Relation, Subject
 from .geometry import closest_edge, directional_field, relation_axis
+from .orientation import viewer_yaw_rad
 from .properties import single
 from .viewpoint import viewpoint_axis
 
@@ -85,7 +86,7 @@ def frame(
     s = ref.support
     if s.shape != "box":  # the viewer at the region's closest edge, facing into it
         axis, predicate = relation_axis(relation, "front")
-        return ref.center_xy_in_world, s.viewer_yaw_rad(*ref.center_xy_in_world), axis, predicate
+        return ref.center_xy_in_world, viewer_yaw_rad(s, *ref.center_xy_in_world), axis, predicate
     edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
     axis, predicate = relation_axis(relation, edge)
     return ref.center_xy_in_world, s.yaw_rad, axis, predicate

@@ -21,7 +21,7 @@ from ..costmaps.generators import yaw_offsets
 from ..pose import Quaternion, normalize_angle, quaternion_from_yaw
 from .context import RelationContext
 from .geometry import closest_edge
-from .orientation import edge_yaw
+from .orientation import edge_yaw, viewer_yaw_rad
 from .properties import single
 from .rules_directional import viewer_xy
 
@@ -73,7 +73,7 @@ def reference_base_yaw(
     if ref.support is not None:
         s = ref.support
         if s.shape != "box":
-            return s.viewer_yaw_rad(*ref.center_xy_in_world)
+            return viewer_yaw_rad(s, *ref.center_xy_in_world)
         edge = closest_edge(ref.center_xy_in_world, s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
         return s.yaw_rad + edge_yaw(edge)
     return 0.0
@@ -101,7 +101,7 @@ def surface_aligned(
         if previous:
             return previous
         if s.shape != "box":
-            return _sampled(ctx, s.viewer_yaw_rad(x_m, y_m))
+            return _sampled(ctx, viewer_yaw_rad(s, x_m, y_m))
         edge = closest_edge((x_m, y_m), s.center_xy_in_world, s.yaw_rad, s.size_xy_m)
         return _sampled(ctx, s.yaw_rad + edge_yaw(edge))
 

@@ -37,7 +37,6 @@ from .regions import (
     SurfaceRegion,
     bounding_rectangle,
     element_top,
-    inward_yaw_rad,
     link_region,
     rectangle_region,
 )
@@ -45,10 +44,6 @@ from .urdf import Geometry, PackageMap, UrdfModel, read_urdf
 
 SURFACE_SUFFIX = "_surface"
 """Links whose name ends with this are support surfaces unless the caller lists them."""
-
-
-DISC_VIEWER_YAWS = 16
-"""Yaws standing for every direction a viewer may face a round (or many-sided) region from."""
 
 
 @dataclass(frozen=True)
@@ -131,46 +126,6 @@ class Surface:
         local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
         c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
         return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.center_xy_in_world)
-
-    def viewer_yaw_rad(self, x: float, y: float) -> float:
-        """World yaw (rad) of a viewer at the edge closest to (x, y), facing into the surface.
-
-        A rectangle: cram-reference 5.1 (longer edges preferred); any other region: its
-        closest outline segment, the long axis from the bounding rectangle
-        (:func:`.regions.inward_yaw_rad`); a disc: towards its centre.
-        """
-        from ..relations.orientation import support_aligned_yaw
-
-        if self.region.kind == "box":
-            return support_aligned_yaw(
-                (x, y), self.center_xy_in_world, self.yaw_rad, self.size_xy_m
-            )
-        sx, sy = self.size_xy_m
-        long_yaw = self.yaw_rad if sx >= sy else self.yaw_rad + 0.5 * math.pi
-        aspect = max(sx, sy) / max(min(sx, sy), 1e-9)
-        return inward_yaw_rad(self.region, (x, y), long_yaw, aspect)
-
-    def edge_yaws_rad(self) -> list[float]:
-        """The yaws (rad) :meth:`viewer_yaw_rad` can give anywhere on the surface.
-
-        A rectangle's four edges; a disc's viewer can face any way (:data:`DISC_VIEWER_YAWS`
-        evenly spaced yaws stand for them); any other region the inward normals of its
-        outline segments (evenly spaced yaws again when there are more than that).
-        """
-        from ..relations.orientation import EDGE_YAWS_RAD, edge_yaw
-
-        if self.region.kind == "box":
-            return [self.yaw_rad + edge_yaw(e) for e in EDGE_YAWS_RAD]
-        evenly = [k * 2.0 * math.pi / DISC_VIEWER_YAWS for k in range(DISC_VIEWER_YAWS)]
-        if self.region.kind == "disc":
-            return evenly
-        yaws: dict[float, float] = {}
-        for ring in self.region.exteriors_xy():
-            d = np.roll(ring, -1, axis=0) - ring
-            for dx, dy in d[np.hypot(d[:, 0], d[:, 1]) > 1e-9]:
-                yaw = math.atan2(dx, -dy)
-                yaws.setdefault(round(yaw, 6), yaw)
-        return list(yaws.values()) if len(yaws) <= DISC_VIEWER_YAWS else evenly
 
     def to_dict(self) -> dict[str, object]:
         """JSON form: the rectangle frame and the region.
