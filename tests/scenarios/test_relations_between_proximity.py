@@ -17,7 +17,7 @@ a disc of radius 0.04 m (size 0.08, padding 0.1 m); a cereal box a 0.19 x 0.07 m
 
 * between: along the axis A -> B, ``s_X/2 + p_X + s_F/2`` from each centre (a cup between two
   plates: 0.175 m), laterally within ``min(s_A, s_B) / 2`` (0.13 m);
-* next-to: the gap between the footprints in [0, p_R];
+* next-to: the gap between the footprints in [0, max(p_R, 0.01 m)] (at least a costmap cell);
 * away-from: centres at least near's outer radius apart, ``r_min + (s_R + s_F) / 2`` with
   ``r_min = s_R/2 + p_R + p_F + s_F/2`` (a cup and a plate: 0.275 + 0.17 = 0.445 m).
 
@@ -47,6 +47,9 @@ SEEDS = range(20)
 TOL_M = 1e-9
 
 PLATE_RADIUS_M, PLATE_SIZE_M, PLATE_PADDING_M = 0.13, 0.26, 0.005
+#: next-to's largest gap: the reference's padding, at least one 1 cm costmap cell.
+CELL_M = 0.01
+PLATE_GAP_M = max(PLATE_PADDING_M, CELL_M)
 CUP_RADIUS_M, CUP_SIZE_M, CUP_PADDING_M = 0.04, 0.08, 0.1
 CEREAL_HALF_XY_M, CEREAL_PADDING_M = (0.095, 0.035), 0.01
 FORK_HALF_XY_M = (0.1, 0.0135)
@@ -268,13 +271,13 @@ def test_between_two_objects_without_room_names_both_and_the_numbers(kitchen):
 
 
 def test_a_cup_next_to_a_plate_is_within_its_padding(scene):
-    """gap = |c_cup - c_plate| - 0.13 - 0.04 in [0, 0.005] m."""
+    """gap = |c_cup - c_plate| - 0.13 - 0.04 in [0, 0.01] m (the padding, at least a cell)."""
     px, py = scene.xy["plate-1"]
     for reasoner in scene.reasoners:
         placement = resolve_first(reasoner, "((next-to plate-1) (for cup-1))")
         pose = placement.pose_in_world
         gap = math.hypot(pose.x - px, pose.y - py) - PLATE_RADIUS_M - CUP_RADIUS_M
-        assert -TOL_M <= gap <= PLATE_PADDING_M + TOL_M, (pose, gap)
+        assert -TOL_M <= gap <= PLATE_GAP_M + TOL_M, (pose, gap)
         assert placement.support == scene.support
         assert disc_inside(pose.x, pose.y, CUP_RADIUS_M, scene.inside), pose
         assert "next-to" in described(scene, reasoner, "cup-1", pose, "plate-1"), pose
@@ -288,7 +291,7 @@ def test_a_cup_next_to_a_turned_box_is_within_its_padding(scene):
         placement = resolve_first(reasoner, "((next-to cereal-1) (for cup-1))")
         pose = placement.pose_in_world
         gap = distance_to_box((pose.x, pose.y), centre, yaw, CEREAL_HALF_XY_M) - CUP_RADIUS_M
-        assert -TOL_M <= gap <= CEREAL_PADDING_M + TOL_M, (pose, gap)
+        assert -TOL_M <= gap <= max(CEREAL_PADDING_M, CELL_M) + TOL_M, (pose, gap)
         assert placement.support == scene.support
         assert disc_inside(pose.x, pose.y, CUP_RADIUS_M, scene.inside), pose
         assert "next-to" in described(scene, reasoner, "cup-1", pose, "cereal-1"), pose
@@ -307,7 +310,7 @@ def test_a_fork_next_to_a_plate_leaves_a_gap_at_its_yaw(scene):
         pose = placement.pose_in_world
         fork_box_gap = distance_to_box(plate, (pose.x, pose.y), pose.yaw, FORK_HALF_XY_M)
         gap = fork_box_gap - PLATE_RADIUS_M
-        assert -TOL_M <= gap <= PLATE_PADDING_M + TOL_M, (pose, gap)
+        assert -TOL_M <= gap <= PLATE_GAP_M + TOL_M, (pose, gap)
         assert placement.support == scene.support
         assert "next-to" in described(scene, reasoner, "fork-1", pose, "plate-1"), pose
 
@@ -346,7 +349,7 @@ def test_next_to_and_right_of_a_plate(kitchen):
         placement = resolve_first(reasoner, "((next-to plate-1) (right-of plate-1) (for cup-1))")
         pose = placement.pose_in_world
         d = math.hypot(pose.x - px, pose.y - py)
-        assert -TOL_M <= d - PLATE_RADIUS_M - CUP_RADIUS_M <= PLATE_PADDING_M + TOL_M, pose
+        assert -TOL_M <= d - PLATE_RADIUS_M - CUP_RADIUS_M <= PLATE_GAP_M + TOL_M, pose
         assert (pose.y - py) / d >= math.cos(math.radians(60.0)), pose
         holds = described(kitchen, reasoner, "cup-1", pose, "plate-1")
         assert {"next-to", "right-of"} <= holds, holds

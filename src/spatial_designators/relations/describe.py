@@ -83,6 +83,8 @@ def describe(
     ctx.relations = relations
     objects_only = True
     for name in refs:
+        if name == "robot" and world.robot is None:
+            raise InvalidInputError("describe: the world has no robot")
         if name == "robot" or isinstance(name, tuple):  # (facing robot), (facing (x y))
             objects_only = False
             continue
@@ -91,6 +93,7 @@ def describe(
     subject = subject_of(ctx, a, viewpoint)
     held: list[str] = []
     args: Any = refs[0] if len(refs) == 1 else refs
+    asked, refused = 0, None
     for relation in relations:
         if relation.arity != len(refs) or relation.key in held:
             continue
@@ -99,10 +102,16 @@ def describe(
         try:
             parsed = relation.references(args)
             holds = relation.holds(ctx, parsed, subject)
-        except InvalidInputError:
+        except InvalidInputError as e:
             if objects_only:
                 raise
-            continue  # a relation that takes objects only, asked about the robot or a point
+            refused = refused or e  # a relation of objects only, asked about a robot / point
+            continue
+        asked += 1
         if holds:
             held.append(relation.key)
+    if asked == 0:
+        if refused is not None:  # (facing robot) without a robot, say
+            raise refused
+        raise InvalidInputError(f"describe: no relation takes {len(refs)} reference(s)")
     return Described(held)

@@ -41,6 +41,7 @@ from ..costmaps import FunctionCost
 from ..errors import InvalidInputError, NoCandidatesError
 from ..typing import Bounds
 from .contract import SOFT_POWER, Relation, Subject
+from .footprint import placed_footprint
 from .properties import single
 
 if TYPE_CHECKING:
@@ -151,7 +152,9 @@ def corridor(ctx: RelationContext, refs: tuple[Any, ...], placed: PlacedInfo) ->
     (ax, ay), (bx, by) = a.center_xy_in_world, b.center_xy_in_world
     length = math.hypot(bx - ax, by - ay)
     axis = ((bx - ax) / length, (by - ay) / length) if length > 0.0 else (1.0, 0.0)
-    half_placed = 0.5 * placed.size_m
+    # how far the placed object reaches from its centre at any yaw (half a fork's length: a
+    # fork takes its edge's yaw, often along the corridor); half the size of a round object
+    half_placed = max(0.5 * placed.size_m, placed_footprint(ctx, placed).reach_m)
     return Corridor(
         start_xy_in_world=(ax, ay),
         axis_xy=axis,

@@ -221,6 +221,13 @@ class In(Relation):
         """
         from ..world.regions import SurfaceRegion
 
+        on = single(designator, "on")
+        if on is not None:  # two supports: the container's bottom and a surface or object
+            raise InvalidInputError(
+                f"(in {refs[0]}) and (on {on}) give two supports; (in C) rests the object on"
+                " C's bottom: drop the (on ...)"
+            )
+
         name = refs[0]
         self._check(ctx, name, designator)
         interior = self.interior(ctx, name)
@@ -299,6 +306,13 @@ class In(Relation):
         corners = shapely.points(shapely.get_coordinates(beyond))
         outside = float(np.max(shapely.distance(region, corners)))
         return rests * soft_at_most(outside, OUTSIDE_SLACK_M)
+
+
+def has_interior(ctx: RelationContext, name: str) -> bool:
+    """Whether the world object ``name`` is a container (its type has an interior, upright)."""
+    if name not in ctx.world.object_names:
+        return False
+    return In()._interior_or_none(ctx, name) is not None
 
 
 def is_in(

@@ -127,9 +127,16 @@ class FarFrom(Relation):
         )
 
     def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
-        """``soft_at_least(distance, r_min)``."""
+        """``min(soft_at_least(distance, r_min), 1 - next-to's score)``.
+
+        Far is not next to: cutlery's sizes (a rectangle's smaller side) make its far radius
+        small, so a knife touching a fork end to end would otherwise be far from it.
+        """
+        from .rules_proximity import NextTo
+
         r = radii_for(ctx, "far-from", refs[0], subject.placed)
-        return soft_at_least(_distance(ctx, refs[0], subject), r.min_m)
+        far = soft_at_least(_distance(ctx, refs[0], subject), r.min_m)
+        return min(far, 1.0 - NextTo().score(ctx, refs, subject))
 
 
 def _distance(ctx: RelationContext, ref_name: str, subject: Subject) -> float:

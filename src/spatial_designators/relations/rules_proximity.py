@@ -165,7 +165,7 @@ def _not_itself(key: str, ref: str, designator: Designator) -> None:
 
 
 class NextTo(Relation):
-    """``(next-to R)``: beside R, footprints at most R's padding apart (module docstring)."""
+    """``(next-to R)``: beside R, footprints at most R's padding (at least a cell) apart."""
 
     key = "next-to"
 
@@ -185,7 +185,7 @@ class NextTo(Relation):
         outline = reference_outline(ctx, name)
         shape = placed_footprint(ctx, ctx.placed(designator))
         lo = outline.radius_m + inradius_m(shape)
-        hi = outline.radius_m + shape.reach_m + ref.padding_m
+        hi = outline.radius_m + shape.reach_m + gap_limit_m(ctx, ref.padding_m)
         vertices = outline.vertices_xy_in_world
         if len(vertices) == 1:
             centre = (float(vertices[0, 0]), float(vertices[0, 1]))
@@ -203,12 +203,21 @@ class NextTo(Relation):
         return (FunctionCost(f"next-to-{name}", BAND_SCORE, values, bounds),)
 
     def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
-        """``soft_at_most(gap, p_R)``, 0 when the footprints overlap."""
+        """``soft_at_most(gap, max(p_R, a costmap cell))``, 0 when the footprints overlap."""
         name = refs[0]
-        padding = ctx.reference(name).padding_m
+        padding = gap_limit_m(ctx, ctx.reference(name).padding_m)
         mine = outline_at(placed_footprint(ctx, subject.placed), subject.pose_in_world)
         gap = gap_m(reference_outline(ctx, name), mine)
         return 0.0 if gap < 0.0 else soft_at_most(gap, padding)
+
+
+def gap_limit_m(ctx: RelationContext, padding_m: float) -> float:
+    """The largest gap (m) of ``next-to``: R's padding, but at least one costmap cell.
+
+    A fork's padding (5 mm) is narrower than the 1 cm grid: whether a cell centre fell into
+    so thin a band would depend on where R stands within its cell.
+    """
+    return max(padding_m, ctx.knowledge.settings.costmap_resolution_m)
 
 
 class AwayFrom(Relation):

@@ -254,6 +254,13 @@ class OnObject(Relation):
     def _check(self, ctx: RelationContext, obj: str, designator: Designator) -> None:
         if single(designator, "for") == obj:
             raise InvalidInputError(f"(on {obj}) relates '{obj}' to itself")
+        from .rules_containment import has_interior
+
+        if has_interior(ctx, obj):  # its top is a rim: things go inside it
+            raise InvalidInputError(
+                f"(on {obj}): '{obj}' is a container (its top is its rim walls); "
+                f"use (in {obj}) to put something into it"
+            )
 
     def functions(
         self, ctx: RelationContext, refs: tuple[Any, ...], designator: Designator, costmap: Any
