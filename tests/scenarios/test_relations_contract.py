@@ -254,3 +254,95 @@ def test_between_two_plates_in_a_row_with_a_cup(island):
         for name in ("plate-8", "plate-9", "cup-7"):
             island.remove_object(name)
         island.move_object("plate-1", ISLAND_PLATE_XY)
+
+
+# --- review fixes ------------------------------------------------------------------------------
+
+
+def test_in_front_of_holds_in_its_cone(island, round_table):
+    """On the island in front of plate-1 is +x (0.3325 m to the back edge: room for a cup).
+
+    On the round table it is -y, where the rim is 0.15 m from the plate's centre: no cup fits
+    between the plate (radius 0.13 m) and the rim, and the resolver says so.
+    """
+    direction = DIRECTIONS["island"]["in-front-of"]
+    for seed in range(10):
+        reasoner = SpatialReasoner(island, seed=seed)
+        d = "((in-front-of plate-1) (for cup-9))"
+        pose = reasoner.resolve(d).solutions[0].pose_in_world
+        offset = cup_centre_offset(pose, ISLAND_PLATE_XY)
+        assert cos_to(offset, direction) >= CONE_COS - 1e-9, (seed, pose)
+        assert "in-front-of" in described(island, pose, "plate-1")
+    with pytest.raises(DesignatorResolutionError):
+        SpatialReasoner(round_table).resolve("((in-front-of plate-1) (for cup-9))")
+
+
+def test_stacking_on_a_container_points_at_in(island):
+    island.add_object("tray-7", "tray", (-1.1, 0.9))
+    try:
+        with pytest.raises(InvalidInputError, match=r"\(in tray-7\)"):
+            SpatialReasoner(island).resolve("((on tray-7) (for cup-9))")
+        with pytest.raises(InvalidInputError, match="two supports"):
+            SpatialReasoner(island).resolve(f"((in tray-7) (on {ISLAND}) (for cup-9))")
+    finally:
+        island.remove_object("tray-7")
+
+
+@pytest.mark.parametrize("offset_m", [0.0, 0.003, 0.005, 0.0071])
+def test_a_row_of_forks_whatever_the_first_forks_sub_cell_position(island, offset_m):
+    """fork-7 at (-1.0, 2.2 + offset): another fork next to it and on its row is found, its
+    footprint gap to fork-7 (two 0.2 x 0.027 m rectangles side by side) at most 1 cm."""
+    island.add_object("fork-7", "fork", (-1.0, 2.2 + offset_m), yaw_rad=math.pi)
+    try:
+        d = "((aligned-with fork-7) (next-to fork-7) (for fork-9))"
+        pose = SpatialReasoner(island, seed=0).resolve(d).solutions[0].pose_in_world
+        gap = abs(pose.y - (2.2 + offset_m)) - 0.027
+        assert abs(pose.x + 1.0) <= 0.03 + 1e-6 and -1e-6 <= gap <= 0.01 + 1e-6, (pose, gap)
+    finally:
+        island.remove_object("fork-7")
+
+
+def test_a_fork_between_two_plates_clears_both(island):
+    """Plates at y 1.0 and 1.7 (x -1.0): a fork (half length 0.1 m) between them stays clear."""
+    island.move_object("plate-1", (-1.0, 1.0))
+    island.add_object("plate-7", "plate", (-1.0, 1.7))
+    try:
+        pose = (
+            SpatialReasoner(island, seed=0)
+            .resolve("((between plate-1 plate-7) (for fork-9))")
+            .solutions[0]
+            .pose_in_world
+        )
+        island.add_object("fork-9", "fork", pose)
+        try:
+            assert not island.contacts("fork-9").collides("object"), pose
+            assert 1.0 + 0.13 <= pose.y <= 1.7 - 0.13, pose
+        finally:
+            island.remove_object("fork-9")
+    finally:
+        island.remove_object("plate-7")
+        island.move_object("plate-1", ISLAND_PLATE_XY)
+
+
+def test_far_from_is_not_next_to(island):
+    """A knife 5 mm from a fork end to end (both along x) is next to it, not far from it:
+    the fork (fork.urdf, 0.2 m long) spans x [-1.3, -1.1], the knife (0.215 m) [-1.095, -0.88]."""
+    island.add_object("fork-7", "fork", (-1.2, 2.2))
+    island.add_object("knife-7", "knife", (-0.9875, 2.2))
+    try:
+        held = describe(island, "knife-7", "fork-7")
+    finally:
+        island.remove_object("knife-7")
+        island.remove_object("fork-7")
+    assert "next-to" in held and "far-from" not in held and "away-from" not in held, held
+
+
+def test_describe_refuses_what_no_relation_can_answer(island):
+    with pytest.raises(InvalidInputError, match="no robot"):
+        describe(island, "plate-1", "robot")
+    island.add_object("cup-7", "cup", (-1.0, 2.2))
+    try:
+        with pytest.raises(InvalidInputError, match="3 reference"):
+            describe(island, "cup-7", "plate-1", "plate-1", "plate-1")
+    finally:
+        island.remove_object("cup-7")
