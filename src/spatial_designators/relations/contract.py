@@ -249,6 +249,19 @@ def subject_of(ctx: RelationContext, name: str, viewpoint: Any = None) -> Subjec
     return Subject(name, placed, obj.pose_in_world, (float(c[0]), float(c[1])), viewpoint)
 
 
+def refuse_itself(key: str, refs: tuple[Any, ...], designator: Designator) -> None:
+    """Raise :class:`InvalidInputError` when the designator's placed object is a reference.
+
+    ``(left-of plate-1)`` for ``plate-1`` relates it to itself.
+    """
+    from .properties import single
+
+    placed = single(designator, "for")
+    if placed is not None and placed in refs:
+        text = " ".join(map(str, refs))
+        raise InvalidInputError(f"({key} {text}) relates '{placed}' to itself")
+
+
 def angle_between(a_rad: float, b_rad: float) -> float:
     """The absolute difference of two angles, wrapped to [0, pi], radians."""
     return abs(math.remainder(a_rad - b_rad, 2.0 * math.pi))

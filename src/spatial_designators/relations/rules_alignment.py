@@ -50,9 +50,8 @@ from ..costmaps import FunctionCost
 from ..errors import InvalidInputError
 from ..pose import Quaternion, normalize_angle, quaternion_from_yaw
 from .context import ReferenceInfo, RelationContext
-from .contract import Relation, Subject, angle_between, soft_at_most
+from .contract import Relation, Subject, angle_between, refuse_itself, soft_at_most
 from .orientation import viewer_yaw_rad
-from .properties import single
 from .rules_directional import viewer_xy
 
 if TYPE_CHECKING:
@@ -129,7 +128,7 @@ class AlignedWith(Relation):
             OutsideCostmapError: R lies off ``costmap``'s grid.
         """
         name = refs[0]
-        _not_itself(self.key, name, designator)
+        refuse_itself(self.key, (name,), designator)
         ref = ctx.reference_on(name, costmap)
         half_width_m = ctx.knowledge.settings.aligned_offset_m
 
@@ -270,7 +269,7 @@ class Facing(Relation):
                 f" {designator.description_text()}"
             )
         if isinstance(refs[0], str):
-            _not_itself(self.key, refs[0], designator)
+            refuse_itself(self.key, (refs[0],), designator)
         target_xy(ctx, refs[0])
         return ()
 
@@ -294,11 +293,6 @@ class Facing(Relation):
             return 0.0
         limit = ctx.knowledge.settings.facing_tolerance_rad
         return soft_at_most(angle_between(pose.yaw, yaw), limit)
-
-
-def _not_itself(key: str, name: str, designator: Designator) -> None:
-    if single(designator, "for") == name:
-        raise InvalidInputError(f"({key} {name}) relates '{name}' to itself")
 
 
 def _text(target: str | tuple[float, float]) -> str:

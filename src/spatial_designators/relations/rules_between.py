@@ -40,9 +40,8 @@ import numpy as np
 from ..costmaps import FunctionCost
 from ..errors import InvalidInputError, NoCandidatesError
 from ..typing import Bounds
-from .contract import SOFT_POWER, Relation, Subject
+from .contract import SOFT_POWER, Relation, Subject, refuse_itself
 from .footprint import placed_footprint
-from .properties import single
 
 if TYPE_CHECKING:
     from ..costmaps import CostFunction
@@ -209,11 +208,7 @@ class Between(Relation):
             OutsideCostmapError: A or B lies off the costmap's grid.
             NoCandidatesError: the clearances leave no room between A and B.
         """
-        placed_name = single(designator, "for")
-        if placed_name in refs:
-            raise InvalidInputError(
-                f"(between {refs[0]} {refs[1]}) relates '{placed_name}' to itself"
-            )
+        refuse_itself(self.key, refs, designator)
         for ref in refs:
             ctx.reference_on(ref, costmap)
         placed = ctx.placed(designator)

@@ -55,7 +55,7 @@ from ..world.containers import (
     object_interior,
     type_interior,
 )
-from .contract import Relation, Subject, soft_at_most
+from .contract import Relation, Subject, refuse_itself, soft_at_most
 from .footprint import ANY_YAW_SAMPLES, TURNING_KEYS, Footprint, placed_footprint
 from .properties import single
 
@@ -184,10 +184,6 @@ class In(Relation):
 
     # --- generation -----------------------------------------------------------------------------
 
-    def _check(self, ctx: RelationContext, container: str, designator: Designator) -> None:
-        if single(designator, "for") == container:
-            raise InvalidInputError(f"(in {container}) relates '{container}' to itself")
-
     def _own_yaws(
         self, ctx: RelationContext, interior: Interior, placed: PlacedInfo
     ) -> list[float] | None:
@@ -229,7 +225,7 @@ class In(Relation):
             )
 
         name = refs[0]
-        self._check(ctx, name, designator)
+        refuse_itself(self.key, (name,), designator)
         interior = self.interior(ctx, name)
         placed = ctx.placed(designator)
         shape = placed_footprint(ctx, placed)

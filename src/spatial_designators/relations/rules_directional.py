@@ -27,7 +27,7 @@ import numpy as np
 from ..costmaps import FunctionCost
 from ..errors import InvalidInputError
 from .context import RelationContext
-from .contract import Relation, Subject
+from .contract import Relation, Subject, refuse_itself
 from .geometry import closest_edge, directional_field, relation_axis
 from .orientation import viewer_yaw_rad
 from .properties import single
@@ -102,8 +102,7 @@ def field(
             its best cells at the map's border).
     """
     ctx.reference_on(ref_name, costmap)
-    if single(designator, "for") == ref_name:
-        raise InvalidInputError(f"({relation} {ref_name}) relates '{ref_name}' to itself")
+    refuse_itself(relation, (ref_name,), designator)
     ref_xy, yaw, axis, predicate = field_frame(ctx, relation, ref_name, designator)
     threshold = ctx.knowledge.settings.directional_field_threshold
 

@@ -16,10 +16,8 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from ..costmaps import GaussianCost, RangeCost
-from ..errors import InvalidInputError
 from .context import PlacedInfo, RelationContext
-from .contract import Relation, Subject, soft_at_least, soft_at_most
-from .properties import single
+from .contract import Relation, Subject, refuse_itself, soft_at_least, soft_at_most
 from .sizes import RadiusRange, far_radii, near_radii
 
 if TYPE_CHECKING:
@@ -35,8 +33,7 @@ def radii(
     ctx: RelationContext, relation: str, ref_name: str, designator: Designator
 ) -> RadiusRange:
     """The annulus radii (m) of ``(relation ref_name)`` for the designator's placed object."""
-    if single(designator, "for") == ref_name:
-        raise InvalidInputError(f"({relation} {ref_name}) relates '{ref_name}' to itself")
+    refuse_itself(relation, (ref_name,), designator)
     return radii_for(ctx, relation, ref_name, ctx.placed(designator))
 
 

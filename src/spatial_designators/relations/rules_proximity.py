@@ -41,10 +41,8 @@ import numpy as np
 import shapely
 
 from ..costmaps import FunctionCost, RangeCost
-from ..errors import InvalidInputError
-from .contract import Relation, Subject, soft_at_least, soft_at_most
+from .contract import Relation, Subject, refuse_itself, soft_at_least, soft_at_most
 from .footprint import Footprint, placed_footprint
-from .properties import single
 from .rules_distance import RANGE_SCORE, radii_for
 
 if TYPE_CHECKING:
@@ -159,11 +157,6 @@ def distance_to_convex(vertices_xy: np.ndarray, x_m: np.ndarray, y_m: np.ndarray
     return np.where(inside, 0.0, np.sqrt(d2))
 
 
-def _not_itself(key: str, ref: str, designator: Designator) -> None:
-    if single(designator, "for") == ref:
-        raise InvalidInputError(f"({key} {ref}) relates '{ref}' to itself")
-
-
 class NextTo(Relation):
     """``(next-to R)``: beside R, footprints at most R's padding (at least a cell) apart."""
 
@@ -180,7 +173,7 @@ class NextTo(Relation):
             OutsideCostmapError: R lies off the costmap's grid.
         """
         name = refs[0]
-        _not_itself(self.key, name, designator)
+        refuse_itself(self.key, (name,), designator)
         ref = ctx.reference_on(name, costmap)
         outline = reference_outline(ctx, name)
         shape = placed_footprint(ctx, ctx.placed(designator))
@@ -236,7 +229,7 @@ class AwayFrom(Relation):
             OutsideCostmapError: R lies off the costmap's grid.
         """
         name = refs[0]
-        _not_itself(self.key, name, designator)
+        refuse_itself(self.key, (name,), designator)
         centre = ctx.reference_on(name, costmap).center_xy_in_world
         r = radii_for(ctx, "near", name, ctx.placed(designator))
         return (

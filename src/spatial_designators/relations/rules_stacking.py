@@ -55,9 +55,8 @@ from ..errors import InvalidInputError, NoCandidatesError
 from ..pose import Pose, quaternion_from_yaw
 from ..world.geometry import transform_points
 from .context import UnknownObjectError
-from .contract import Relation, Subject, soft_at_most
+from .contract import Relation, Subject, refuse_itself, soft_at_most
 from .footprint import ANY_YAW_SAMPLES, TURNING_KEYS, Footprint, placed_footprint
-from .properties import single
 from .rules_on import REGION_COSTS_KEPT
 from .rules_placed import reference_base_yaw
 
@@ -252,8 +251,7 @@ class OnObject(Relation):
         return isinstance(value, str) and value in ctx.world.object_names
 
     def _check(self, ctx: RelationContext, obj: str, designator: Designator) -> None:
-        if single(designator, "for") == obj:
-            raise InvalidInputError(f"(on {obj}) relates '{obj}' to itself")
+        refuse_itself(self.key, (obj,), designator)
         from .rules_containment import has_interior
 
         if has_interior(ctx, obj):  # its top is a rim: things go inside it
