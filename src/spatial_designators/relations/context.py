@@ -35,6 +35,8 @@ if TYPE_CHECKING:
     from ..world import Surface, World
     from ..world.geometry import OrientedBox
 
+REGION_COSTS_KEPT = 256
+"""Eroded regions (and their rasters) a context keeps, one per surface, type and yaws."""
 REFERENCES_KEPT = 512
 """Reference infos a context keeps (per object, type, pose and environments)."""
 SUPPORT_SLACK_M = 0.02
@@ -152,6 +154,12 @@ class RelationContext:
         #: The relations the rules know (:mod:`.contract`); the reasoner installs them.
         self.relations = RelationRegistry()
         self._references: dict[tuple[object, ...], ReferenceInfo] = {}
+
+    def keep_region_cost(self, key: tuple[object, ...], cost: PolygonCost) -> None:
+        """Keep an eroded region's cost function (at most :data:`REGION_COSTS_KEPT`)."""
+        if len(self.region_costs) >= REGION_COSTS_KEPT:
+            self.region_costs.clear()
+        self.region_costs[key] = cost
 
     # --- surfaces ----------------------------------------------------------------------------
 

@@ -262,6 +262,28 @@ def refuse_itself(key: str, refs: tuple[Any, ...], designator: Designator) -> No
         raise InvalidInputError(f"({key} {text}) relates '{placed}' to itself")
 
 
+def fixed_yaws(yaws_rad: Sequence[float]) -> OrientationGenerator:
+    """An orientation generator giving these yaws (rad) at every cell.
+
+    Unless an earlier generator gave some: the first generator with yaws wins.
+    """
+    from ..pose import quaternion_from_yaw
+
+    orientations = [quaternion_from_yaw(math.remainder(y, 2.0 * math.pi)) for y in yaws_rad]
+
+    def generate(x_m: float, y_m: float, previous: list[Any]) -> list[Any]:
+        return previous if previous else list(orientations)
+
+    return generate
+
+
+def resting_at(ctx: RelationContext, designator: Designator, top_z_m: float) -> HeightGenerator:
+    """A height generator: the placed object's frame z when its lowest point is at top_z_m."""
+    from ..costmaps import constant_height_generator
+
+    return constant_height_generator(top_z_m - ctx.bottom_z(ctx.placed(designator), Pose()))
+
+
 def angle_between(a_rad: float, b_rad: float) -> float:
     """The absolute difference of two angles, wrapped to [0, pi], radians."""
     return abs(math.remainder(a_rad - b_rad, 2.0 * math.pi))

@@ -43,10 +43,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..costmaps import PolygonCost, constant_height_generator
+from ..costmaps import PolygonCost
 from ..costmaps.generators import yaw_offsets
 from ..errors import InvalidInputError, NoCandidatesError, UnknownNameError
-from ..pose import Pose, quaternion_from_yaw
 from ..world.containers import (
     Interior,
     NoInteriorError,
@@ -55,7 +54,7 @@ from ..world.containers import (
     object_interior,
     type_interior,
 )
-from .contract import Relation, Subject, refuse_itself, soft_at_most
+from .contract import Relation, Subject, fixed_yaws, refuse_itself, resting_at, soft_at_most
 from .footprint import ANY_YAW_SAMPLES, TURNING_KEYS, Footprint, placed_footprint
 from .properties import single
 
@@ -253,22 +252,13 @@ class In(Relation):
         if any(key in TURNING_KEYS for key in designator.property_keys()):
             return None
         yaws = self._own_yaws(ctx, self.interior(ctx, refs[0]), ctx.placed(designator))
-        if yaws is None:
-            return None
-        orientations = [quaternion_from_yaw(math.remainder(y, 2.0 * math.pi)) for y in yaws]
-
-        def generate(x_m: float, y_m: float, previous: list[Any]) -> list[Any]:
-            return previous if previous else list(orientations)
-
-        return generate
+        return None if yaws is None else fixed_yaws(yaws)
 
     def height(
         self, ctx: RelationContext, refs: tuple[Any, ...], designator: Designator
     ) -> HeightGenerator | None:
         """The interior's bottom plus the placed object's frame above its lowest point, m."""
-        interior = self.interior(ctx, refs[0])
-        placed = ctx.placed(designator)
-        return constant_height_generator(interior.bottom_z_m - ctx.bottom_z(placed, Pose()))
+        return resting_at(ctx, designator, self.interior(ctx, refs[0]).bottom_z_m)
 
     # --- judging ---------------------------------------------------------------------------------
 

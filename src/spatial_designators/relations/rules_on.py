@@ -47,8 +47,6 @@ MODULE = "relations.on"
 #: HEAD's "side-generator".
 FOOTPRINT_SCORE = 3.0
 SIDE_SCORE = 5.0
-#: Eroded regions (and their rasters) a context keeps, one per surface, type and yaws.
-REGION_COSTS_KEPT = 256
 
 RULES = """
 (<- (desig-costmap ?d ?cm)
@@ -108,9 +106,7 @@ def footprint(
             cost = PolygonCost.from_rings(
                 allowed.rings_xy(), name=f"on-{surface.name}", score=FOOTPRINT_SCORE
             )
-            if len(ctx.region_costs) >= REGION_COSTS_KEPT:
-                ctx.region_costs.clear()
-            ctx.region_costs[key] = cost
+            ctx.keep_region_cost(key, cost)
         return cost
     box = allowed_frame_box(surface, shape, yaws)
     if box.empty:

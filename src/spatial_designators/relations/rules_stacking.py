@@ -50,14 +50,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..costmaps import PolygonCost, constant_height_generator
+from ..costmaps import PolygonCost
 from ..errors import InvalidInputError, NoCandidatesError
-from ..pose import Pose, quaternion_from_yaw
 from ..world.geometry import transform_points
 from .context import UnknownObjectError
-from .contract import Relation, Subject, refuse_itself, soft_at_most
+from .contract import Relation, Subject, fixed_yaws, refuse_itself, resting_at, soft_at_most
 from .footprint import ANY_YAW_SAMPLES, TURNING_KEYS, Footprint, placed_footprint
-from .rules_on import REGION_COSTS_KEPT
 from .rules_placed import reference_base_yaw
 
 if TYPE_CHECKING:
@@ -294,9 +292,7 @@ class OnObject(Relation):
             cost = PolygonCost.from_rings(
                 allowed.rings_xy(), name=f"on-{obj}", score=FOOTPRINT_SCORE
             )
-            if len(ctx.region_costs) >= REGION_COSTS_KEPT:
-                ctx.region_costs.clear()
-            ctx.region_costs[key] = cost
+            ctx.keep_region_cost(key, cost)
         return (cost,)
 
     def orientation(
@@ -306,22 +302,13 @@ class OnObject(Relation):
         if any(key in TURNING_KEYS for key in designator.property_keys()):
             return None
         yaw = _own_yaw(ctx, refs[0], designator)
-        if yaw is None:
-            return None
-        orientations = [quaternion_from_yaw(yaw)]
-
-        def generate(x_m: float, y_m: float, previous: list[Any]) -> list[Any]:
-            return previous if previous else list(orientations)
-
-        return generate
+        return None if yaw is None else fixed_yaws([yaw])
 
     def height(
         self, ctx: RelationContext, refs: tuple[Any, ...], designator: Designator
     ) -> HeightGenerator | None:
         """OBJ's top height plus the placed object's frame above its lowest point, m."""
-        face = top_face(ctx, refs[0])
-        placed = ctx.placed(designator)
-        return constant_height_generator(face.top_z_m - ctx.bottom_z(placed, Pose()))
+        return resting_at(ctx, designator, top_face(ctx, refs[0]).top_z_m)
 
     def score(self, ctx: RelationContext, refs: tuple[Any, ...], subject: Subject) -> float:
         """``soft(|bottom - top|, 5 mm) * max(soft(overhang, 5 mm), soft(offset, tol))``.
