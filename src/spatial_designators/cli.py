@@ -1,8 +1,8 @@
 """The ``spatial-designators`` command line.
 
 Subcommands import their layers lazily so ``--help`` and ``--version`` stay fast. Exit codes:
-0 success, 2 bad input (message on stderr), 3 a designator could not be resolved, 130
-interrupted (Ctrl-C: one line on stderr, no traceback).
+0 success, 2 bad input (message on stderr), 3 a designator could not be resolved (``arrange``:
+the arrangement cannot be met), 130 interrupted (Ctrl-C: one line on stderr, no traceback).
 
 While a command runs, file descriptor 1 points at stderr and ``sys.stdout`` at a copy of the
 real standard output (:func:`spatial_designators.outputs.native_output_to_stderr`): whatever
@@ -101,6 +101,41 @@ def _cmd_resolve(args: argparse.Namespace) -> int:
         f"  {result.candidates} candidate(s), rejected: {rejected}, {1000 * result.seconds:.1f} ms"
     )
     return EXIT_OK
+
+
+def _cmd_arrange(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .arrangements import read_arrangement_file
+
+    objects = read_arrangement_file(Path(args.file))  # bad input before the scene loads
+    world, reasoner = _reasoner(args)
+    with world:
+        result = reasoner.arrange(objects, seed=args.seed)
+    if args.json:
+        print(json.dumps(result.to_json(), indent=2))
+        return EXIT_OK if result.success else EXIT_UNRESOLVED
+    failures: dict[str, list[str]] = {}
+    for f in result.failures:
+        failures.setdefault(f.object, []).append(f.message)
+    for name in objects:
+        placement = result.placements.get(name)
+        if placement is not None:
+            x, y, z = placement.pose_in_world.position
+            on = printable(placement.support)
+            print(
+                f"{printable(name)}: ({x:+.3f}, {y:+.3f}, {z:+.3f}) m  "
+                f"yaw {placement.yaw:+.3f} rad  on {on}"
+            )
+        else:
+            why = "; ".join(failures.get(name, ())) or "the arrangement failed"
+            print(f"{printable(name)}: not placed: {printable(why)}")
+    state = "placed" if result.success else f"FAILED: {printable(result.reason)}"
+    print(
+        f"{state}; {result.candidates} candidate(s), {result.backtracks} backtrack(s), "
+        f"{1000 * result.seconds:.1f} ms"
+    )
+    return EXIT_OK if result.success else EXIT_UNRESOLVED
 
 
 def _cmd_costmap(args: argparse.Namespace) -> int:
@@ -256,6 +291,19 @@ def build_parser() -> argparse.ArgumentParser:
                 "--out", required=True, help="picture to write: .png, .jpg or .jpeg (by extension)"
             )
             cmd.add_argument("--force", action="store_true", help="replace an existing file")
+    arrange = sub.add_parser(
+        "arrange",
+        help="place several objects jointly; their designators may refer to each other",
+    )
+    arrange.add_argument("scene", help="scene JSON file, or 'kitchen' (built-in)")
+    arrange.add_argument(
+        "file",
+        metavar="FILE.json",
+        help='the objects: {"objects": {"plate-1": "((on kitchen_island_surface))", ...}}',
+    )
+    arrange.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+    arrange.add_argument("--json", action="store_true", help="print the result as JSON")
+    arrange.set_defaults(handler=_cmd_arrange, sampler="auto")
     ts = sub.add_parser(
         "table-setting",
         help="set a table for N in projection (the thesis scenario) and report every placement",

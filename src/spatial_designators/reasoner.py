@@ -34,6 +34,7 @@ from .relations.rules import install_relation, install_relation_rules
 from .typing import CostmapExtent
 
 if TYPE_CHECKING:
+    from .arrangements import Arrangement
     from .costmaps import LocationCostmap
     from .typing import SamplerPolicy
     from .world import World
@@ -366,6 +367,39 @@ class SpatialReasoner:
             stats.candidates if stats else 0,
             dict(stats.rejections) if stats else {},
             time.perf_counter() - start,
+        )
+
+    def arrange(
+        self,
+        designators: Mapping[str, DescriptionLike | LocationDesignator],
+        *,
+        seed: int | None = None,
+        max_candidates: int | None = None,
+        max_alternatives: int | None = None,
+    ) -> Arrangement:
+        """Place several objects jointly: :func:`.arrangements.arrange` with this reasoner.
+
+        ``designators`` maps object names to location designators, which may refer to each
+        other's objects (``fork-1`` left of a new ``plate-1``). The result holds every pose or
+        a diagnosis; the world is unchanged until :meth:`Arrangement.apply
+        <.arrangements.Arrangement.apply>` commits it. ``seed`` as for :meth:`resolve`; the
+        bounds default to :data:`.arrangements.DEFAULT_MAX_CANDIDATES` and
+        :data:`.arrangements.DEFAULT_MAX_ALTERNATIVES`.
+
+        Thread safety: holds the world's lock for the whole search.
+        """
+        from . import arrangements
+
+        return arrangements.arrange(
+            self,
+            designators,
+            seed=seed,
+            max_candidates=arrangements.DEFAULT_MAX_CANDIDATES
+            if max_candidates is None
+            else max_candidates,
+            max_alternatives=arrangements.DEFAULT_MAX_ALTERNATIVES
+            if max_alternatives is None
+            else max_alternatives,
         )
 
     def register_relation(self, relation: Relation) -> None:

@@ -18,6 +18,7 @@ if TYPE_CHECKING:
 
     from .costmaps.costmap import LocationCostmap
     from .designators.designator import Designator
+    from .world import World
 
 # --- geometry ----------------------------------------------------------------------------------
 
@@ -203,6 +204,17 @@ class WorldWithTypes(Protocol):
     @property
     def object_types(self) -> TypeRegistry:
         """The world's object type registry."""
+        ...
+
+
+class WorldChange(Protocol):
+    """A change a world commits with :meth:`World.apply <spatial_designators.world.World.apply>`.
+
+    E.g. an :class:`~spatial_designators.arrangements.Arrangement` (new objects, moved ones).
+    """
+
+    def apply(self, world: World) -> None:
+        """Make the change in ``world``."""
         ...
 
 

@@ -172,6 +172,26 @@ class SolutionStream:
                 )
                 return _STREAM_END
 
+    def judge(self, candidate: Any) -> bool:
+        """Judge ``candidate`` with this stream's validators now; the stream does not advance.
+
+        For a solution accepted earlier, in a world that changed since (an arrangement adds
+        the objects it places): whether it is still valid. It counts in :attr:`stats` as one
+        more candidate (accepted, or rejected by its validator), like a generated one.
+        """
+        with self._lock:
+            start = time.perf_counter()
+            try:
+                valid, rejected_by, _ = self._judge(candidate)
+            finally:
+                self.stats.seconds += time.perf_counter() - start
+            self.stats.candidates += 1
+            if valid:
+                self.stats.accepted += 1
+            else:
+                self.stats.rejections[rejected_by or "?"] += 1
+            return valid
+
     def next_solution(self) -> Any:
         """The next valid candidate.
 

@@ -2,6 +2,8 @@
 
 Every problem is a :class:`~spatial_designators.errors.SceneFileError` (field ``scene`` or the
 JSON path of the offending key), never a traceback or a hang; see :mod:`.scene` for the rules.
+:func:`read_json_object` applies the same rules to other JSON documents (an arrangement file),
+with their own error type and name.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ..errors import SceneFileError
+from ..errors import FieldError, SceneFileError
 
 MAX_NESTING = 20
 """The deepest JSON nesting of arrays and objects a scene file may have (a scene needs 4)."""
@@ -45,7 +47,7 @@ _BOMS = (
 _JSON_TOKENS = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"|[\[\]{}]')
 
 
-def _decode(data: bytes, path: Path) -> str:
+def _decode(data: bytes, path: Path, error: type[FieldError], kind: str) -> str:
     """The text of a scene file: UTF-8, or UTF-16 / UTF-32 with a byte-order mark."""
     codec, label = "utf-8", "UTF-8"
     for bom, bom_codec, bom_label in _BOMS:
@@ -59,16 +61,18 @@ def _decode(data: bytes, path: Path) -> str:
         text = data.decode(codec)
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
-        raise SceneFileError(
-            "scene",
+        raise error(
+            kind,
             f"'{path}' is not {label} text (byte 0x{data[e.start]:02x} on line {line}); {advice}",
         ) from e
     if "\x00" in text:
-        raise SceneFileError("scene", f"'{path}' is not {label} text; {advice}")
+        raise error(kind, f"'{path}' is not {label} text; {advice}")
     return text
 
 
-def _check_nesting(text: str, path: Path) -> None:
+def _check_nesting(
+    text: str, path: Path, error: type[FieldError], kind: str, levels_needed: int
+) -> None:
     depth = 0
     for m in _JSON_TOKENS.finditer(text):
         token = m.group()
@@ -76,10 +80,10 @@ def _check_nesting(text: str, path: Path) -> None:
             depth += 1
             if depth > MAX_NESTING:
                 line = text.count("\n", 0, m.start()) + 1
-                raise SceneFileError(
-                    "scene",
+                raise error(
+                    kind,
                     f"'{path}' is nested deeper than {MAX_NESTING} levels (line {line}); "
-                    "a scene needs 4",
+                    f"{_article(kind)} {kind} needs {levels_needed}",
                 )
         elif token in "]}":
             depth -= 1
@@ -100,7 +104,7 @@ def _json_object(pairs: list[tuple[str, Any]]) -> _JsonObject:
     return out
 
 
-def _check_duplicates(data: Any) -> None:
+def _check_duplicates(data: Any, error: type[FieldError]) -> None:
     """Refuse the first key (in document order) that a JSON object holds twice."""
     stack: list[tuple[Any, str]] = [(data, "")]
     while stack:
@@ -108,7 +112,7 @@ def _check_duplicates(data: Any) -> None:
         if isinstance(value, dict):
             key = getattr(value, "duplicate", None)
             if key is not None:
-                raise SceneFileError(
+                raise error(
                     f"{where}.{key}" if where else key,
                     "given twice in one JSON object (only one may be given)",
                 )
@@ -118,6 +122,10 @@ def _check_duplicates(data: Any) -> None:
             stack.extend(reversed([(v, f"{where}[{i}]") for i, v in enumerate(value)]))
 
 
+def _article(word: str) -> str:
+    return "an" if word[:1] in "aeiou" else "a"
+
+
 def read_scene_json(path: Path) -> dict[str, Any]:
     """The JSON object in the scene file at ``path``, checked as the module says.
 
@@ -125,12 +133,35 @@ def read_scene_json(path: Path) -> dict[str, Any]:
         SceneFileError: unreadable, not UTF-8 (or UTF-16/32 with a mark), too deep, a key twice,
             invalid JSON, or not an object at the top.
     """
+    return read_json_object(path)
+
+
+def read_json_object(
+    path: Path,
+    *,
+    error: type[FieldError] = SceneFileError,
+    kind: str = "scene",
+    levels_needed: int = 4,
+) -> dict[str, Any]:
+    """The JSON object in the file at ``path``, checked as the module says for scene files.
+
+    Args:
+        path: The file.
+        error: The error type raised (a :class:`FieldError`: ``field`` is ``kind`` or the JSON
+            path of the offending key).
+        kind: What the document is, in messages and as the field of file-level problems.
+        levels_needed: The nesting the document needs, named when it is nested too deeply.
+
+    Raises:
+        FieldError: (``error``) unreadable, not UTF-8 (or UTF-16/32 with a mark), nested deeper
+            than :data:`MAX_NESTING`, a key twice, invalid JSON, or not an object at the top.
+    """
     try:
         raw = path.read_bytes()
     except OSError as e:
-        raise SceneFileError("scene", f"cannot read '{path}': {e.strerror or e}") from e
-    text = _decode(raw, path)
-    _check_nesting(text, path)
+        raise error(kind, f"cannot read '{path}': {e.strerror or e}") from e
+    text = _decode(raw, path, error, kind)
+    _check_nesting(text, path, error, kind, levels_needed)
     try:
         data = json.loads(
             text,
@@ -139,10 +170,10 @@ def read_scene_json(path: Path) -> dict[str, Any]:
             parse_float=lambda t: _parse_number(t, float),
         )
     except json.JSONDecodeError as e:
-        raise SceneFileError("scene", f"invalid JSON in '{path}': {e}") from e
+        raise error(kind, f"invalid JSON in '{path}': {e}") from e
     except RecursionError as e:  # not reached after _check_nesting; kept as a safety net
-        raise SceneFileError("scene", f"'{path}' is nested too deeply") from e
+        raise error(kind, f"'{path}' is nested too deeply") from e
     if not isinstance(data, dict):
-        raise SceneFileError("scene", f"must be a JSON object, got {type(data).__name__}")
-    _check_duplicates(data)
+        raise error(kind, f"must be a JSON object, got {type(data).__name__}")
+    _check_duplicates(data, error)
     return data

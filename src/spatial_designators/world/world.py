@@ -31,6 +31,8 @@ if TYPE_CHECKING:
     import numpy as np
     from typing_extensions import Self
 
+    from ..typing import WorldChange
+
 
 class World:
     """A projection world owning one pybullet DIRECT client; use it as a context manager.
@@ -382,6 +384,13 @@ class World:
     def copy(self) -> World:
         """An independent copy in a new client: environments, objects, robot and holds."""
         return self._state.copy(World)
+
+    def apply(self, change: WorldChange) -> None:
+        """Commit ``change``: ``change.apply(self)``, e.g. an arrangement's new and moved objects.
+
+        See :meth:`Arrangement.apply <spatial_designators.arrangements.Arrangement.apply>`.
+        """
+        change.apply(self)
 
     # --- physics (stability.py) ------------------------------------------------------------
     def settle(
