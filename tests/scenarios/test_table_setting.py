@@ -80,6 +80,39 @@ def test_cluttered_table():
         check_report(world, report)
 
 
+#: Seeds whose fork finds no spot the robot can put it down at: its plate would have to move
+#: (issue 15's joint placement of a set, still open).
+CLUTTER_OPEN_SEEDS = {16, 19}
+
+
+@pytest.mark.parametrize(
+    "seed",
+    [
+        pytest.param(
+            s,
+            marks=pytest.mark.xfail(
+                strict=True, reason="issue 15: the set must be placed jointly (open)"
+            ),
+        )
+        if s in CLUTTER_OPEN_SEEDS
+        else s
+        for s in range(20)
+    ],
+)
+def test_cluttered_tables_succeed_for_20_seeds(seed):
+    """1 to 3 random clutter objects (cereal boxes, bottles) on the island: every set is laid.
+
+    A plate whose slot the clutter blocks takes a layout with more slots (shifted along the
+    edge); a crowded fork, knife or cup is sampled at random instead of best cell first.
+    """
+    clutter = 1 + seed % 3
+    with load_scene(kitchen_scene()) as world:
+        report = TableSetting(world, TableSettingConfig(sets=4, clutter=clutter, seed=seed)).run()
+        assert report.success, report.summary()
+        assert len(report.placements) == 16
+        check_report(world, report)
+
+
 def test_forks_and_knives_around_one_plate():
     """Thesis Figure 11.1: 3 forks and 3 knives around one plate with priority sampling."""
     with load_scene(kitchen_scene()) as world:

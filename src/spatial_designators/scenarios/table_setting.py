@@ -16,6 +16,7 @@ A failure of one placement is recorded with the designator's diagnostics; the sc
 
 from __future__ import annotations
 
+import re
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -52,6 +53,8 @@ ROBOT_START_BASES: dict[str, tuple[float, float, float]] = {
     "tiago": DEFAULT_ROBOT_BASE,
 }
 CLUTTER_TYPES = ("cereal", "bottle")
+#: Layouts with more slots a plate tries when its own slot is blocked (clutter on the table).
+SHIFTED_LAYOUTS = 3
 
 
 class TableSetting:
@@ -172,7 +175,17 @@ class TableSetting:
         description = designator.description_text()
         try:
             t = time.perf_counter()
-            placement, candidates, rejections = self._resolve(designator)
+            layouts = self._layouts(item, description)
+            for attempt, text in enumerate(layouts):
+                try:  # a plate whose slot clutter blocks: the slots shift along the edge
+                    placement, candidates, rejections = self._resolve(
+                        designator if attempt == 0 else text
+                    )
+                    description = text
+                    break
+                except SpatialDesignatorError:
+                    if attempt == len(layouts) - 1:
+                        raise
             resolution_s += time.perf_counter() - t
         except SpatialDesignatorError:
             if robot:  # put it back where it was picked from
@@ -206,6 +219,28 @@ class TableSetting:
             displacement_m=moved,
             stable=moved < STABLE_DISPLACEMENT_M,
         )
+
+    def _layouts(self, item: TableItem, description: str) -> list[str]:
+        """The designator, then the alternatives when clutter blocks it.
+
+        A plate: :data:`SHIFTED_LAYOUTS` layouts with more slots. ``(object-count N)`` spreads
+        N slots along the table's long edges; N + 1, N + 2, ... slots sit at other places along
+        the same edges, so a plate whose slot is blocked (a cereal box on the table) takes a
+        shifted one instead of failing. Anything else: the same relations sampled at random
+        (the priority sampler's best cells may all be crowded, and the robot's put-down check
+        gives up after 15 of them in a row).
+        """
+        found = re.search(r"\(object-count (\d+)\)", description)
+        if item.type != "plate" and "(sampler " not in description:
+            # cutlery or a cup crowded by clutter: the best cells first, then anywhere it holds
+            return [description, description[:-1] + " (sampler random))"]
+        if found is None:
+            return [description]
+        n = int(found.group(1))
+        return [description] + [
+            description.replace(found.group(0), f"(object-count {n + k})")
+            for k in range(1, SHIFTED_LAYOUTS + 1)
+        ]
 
     def _draw_stage(self, name: str, description: str) -> float:
         """Draw the stage's costmap over the current scene; return the seconds it took."""
