@@ -6,12 +6,15 @@ prints one JSON object: the median wall time of the whole scenario (setup of the
 the counter, 16 placements with find / reach / pick / put-down / stability check) and of its
 designator resolution alone, beside the thesis's figures (16 min 46 s whole run, 3 min 41 s
 for costmaps and sampling; 2012 laptop). Run: ``python bench/table_setting.py [RUNS] [ROBOT]``
-(ROBOT ``pr2``, the default, or ``tiago``).
+(ROBOT ``pr2``, the default, or ``tiago``). Also (issue 15) the 8-set scenario's median time over
+the 4-set one's (``sets8_over_sets4_ratio``) and the success rate over ``SD_CLUTTER_SEEDS``
+(100) seeds with 1 to 3 clutter objects on the table (``clutter_success_rate``).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import statistics
 import sys
 import time
@@ -28,11 +31,14 @@ THESIS_SCENARIO_S = 16 * 60 + 46
 THESIS_RESOLUTION_S = 3 * 60 + 41
 
 
-def run_once(seed: int, robot: str = "pr2") -> tuple[float, float, int, bool]:
+def run_once(
+    seed: int, robot: str = "pr2", sets: int = 4, clutter: int = 0
+) -> tuple[float, float, int, bool]:
     world = load_scene(kitchen_scene(robot_type=robot))
     try:
         start = time.perf_counter()
-        report = TableSetting(world, TableSettingConfig(sets=4, seed=seed)).run()
+        config = TableSettingConfig(sets=sets, seed=seed, clutter=clutter)
+        report = TableSetting(world, config).run()
         seconds = time.perf_counter() - start
     finally:
         world.close()
@@ -58,6 +64,16 @@ def main(runs: int = 7, robot: str = "pr2") -> None:
         "speedup_resolution": round(THESIS_RESOLUTION_S / resolution, 1),
         "target_scenario_s": 1.0,
     }
+    # issue 15: 8 sets against 4 in this run, and clutter on the table
+    eight = [run_once(seed, robot, sets=8) for seed in range(runs)]
+    out["sets8_s"] = round(statistics.median(r[0] for r in eight), 3)
+    out["sets8_successes"] = sum(r[3] and r[2] == 32 for r in eight)
+    out["sets8_over_sets4_ratio"] = round(out["sets8_s"] / scenario, 3)
+    seeds = int(os.environ.get("SD_CLUTTER_SEEDS", "100"))
+    cluttered = [run_once(seed, robot, clutter=1 + seed % 3) for seed in range(seeds)]
+    out["clutter_seeds"] = seeds
+    out["clutter_success_rate"] = round(sum(r[3] for r in cluttered) / seeds, 3)
+    out["targets_issue15"] = {"sets8_over_sets4_ratio": 2.5, "clutter_success_rate": 0.98}
     print(json.dumps(out))
 
 

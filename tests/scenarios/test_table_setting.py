@@ -113,6 +113,15 @@ def test_cluttered_tables_succeed_for_20_seeds(seed):
         check_report(world, report)
 
 
+def test_eight_sets_succeed():
+    """32 items do not fit the sink counter at setup: the rest is staged on the dining table."""
+    with load_scene(kitchen_scene()) as world:
+        report = TableSetting(world, TableSettingConfig(sets=8, seed=0)).run()
+        assert report.success, report.summary()
+        assert len(report.placements) == 32
+        check_report(world, report)
+
+
 def test_forks_and_knives_around_one_plate():
     """Thesis Figure 11.1: 3 forks and 3 knives around one plate with priority sampling."""
     with load_scene(kitchen_scene()) as world:

@@ -9,6 +9,7 @@ every plate already laid reachable. Setup is not part of the scenario's timings.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from ..designators import LocationDesignator
@@ -40,13 +41,18 @@ class Layout:
         self.reasoner = reasoner
 
     def lay_out(
-        self, names_types: list[tuple[str, str]], surface: str, counter: str
+        self,
+        names_types: list[tuple[str, str]],
+        surface: str,
+        counter: str,
+        spill_over: Sequence[str] = (),
     ) -> list[Failure]:
         """Put objects on a surface at random collision-free spots (setup, not the scenario).
 
         Plates go side by side first; then the biggest footprints first, so the small ones
         fill the gaps (with a robot: the reverse order of picking, each spot checked
-        reachable).
+        reachable). An object that finds no spot there goes to the first of ``spill_over``
+        (other surfaces) that has one: 32 items do not fit the sink counter.
         """
         failures = []
 
@@ -73,6 +79,11 @@ class Layout:
                 half = far if item_type == "plate" else near
                 reachable = ("reachable-by", robot_type(self.world))
                 tries = [d.with_properties(("side", half), reachable), d.with_properties(reachable)]
+            for other in spill_over:
+                spilled = self.reasoner.location(f"((on {other}) (for {name}) (sampler random))")
+                if robot_picks:
+                    spilled = spilled.with_properties(("reachable-by", robot_type(self.world)))
+                tries.append(spilled)
             for k, description in enumerate(tries):
                 try:
                     self._lay_one(name, item_type, description, check_plates=robot_picks)

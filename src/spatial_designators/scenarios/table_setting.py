@@ -116,7 +116,12 @@ class TableSetting:
         missing = [(i.name, i.type) for i in self.items if i.name not in self.world.object_names]
         if missing:
             self.world.surface(self.config.counter)
-            failures += layout.lay_out(missing, self.config.counter, self.config.counter)
+            others = [
+                n for n in self.world.surfaces if n not in (self.config.table, self.config.counter)
+            ]
+            failures += layout.lay_out(
+                missing, self.config.counter, self.config.counter, spill_over=others
+            )
         if self.world.robot is not None:
             self._tucked = self.world.joint_positions()
         return failures
