@@ -298,7 +298,9 @@ def has_interior(ctx: RelationContext, name: str) -> bool:
     """Whether the world object ``name`` is a container (its type has an interior, upright)."""
     if name not in ctx.world.object_names:
         return False
-    return In()._interior_or_none(ctx, name) is not None
+    registered = ctx.relations.for_value(ctx, "in", name) if "in" in ctx.relations else None
+    relation = registered if isinstance(registered, In) else In()  # its per-type cache
+    return relation._interior_or_none(ctx, name) is not None
 
 
 def is_in(
