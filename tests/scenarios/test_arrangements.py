@@ -97,6 +97,9 @@ TWO_PLATES = {
     "plate-2": f"((on {TABLE}) (for plate-2))",
 }
 
+#: The keys of ``arrange --json`` (issue 15's contract).
+ARRANGE_JSON_KEYS = {"success", "placements", "candidates", "backtracks", "seconds", "failures"}
+
 
 @pytest.fixture(scope="module")
 def island() -> Iterator[World]:
@@ -528,14 +531,15 @@ def test_cli_json_contract(files: Files, capsys: pytest.CaptureFixture[str]) -> 
     path = files("set.json", json.dumps({"objects": {"plate-1": PLATE, "fork-1": FORK}}))
     assert main(["arrange", "kitchen", path, "--json", "--seed", "2"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert set(data) == {"success", "placements", "candidates", "backtracks", "seconds", "failures"}
+    assert set(data) == ARRANGE_JSON_KEYS
     assert data["success"] is True and data["failures"] == []
     assert list(data["placements"]) == ["plate-1", "fork-1"]
     for placement in data["placements"].values():
         assert set(placement) == {"position", "orientation", "yaw", "support"}
         assert placement["support"] == ISLAND
-    assert isinstance(data["candidates"], int) and isinstance(data["backtracks"], int)
-    assert isinstance(data["seconds"], float)  # a field of the contract, not a timing
+    # bounded work: two objects, each at least one candidate, none backtracked in this scene
+    assert isinstance(data["candidates"], int) and 2 <= data["candidates"] <= 2 * 201
+    assert data["backtracks"] == 0
 
 
 def test_cli_text_output_has_one_line_per_object(

@@ -72,9 +72,10 @@ def test_resolve_json_contract(scene, capsys):
         assert s["support"] == "kitchen_island_surface"
         assert s["position"][1] < 1.5  # left of the plate, seen from the island's back edge
     assert len({(tuple(s["position"]), s["yaw"]) for s in data["solutions"]}) == 3
-    assert isinstance(data["candidates"], int) and data["candidates"] >= 3
+    # bounded work: 3 solutions from at most the resolver's rejection limit per solution
+    assert isinstance(data["candidates"], int) and 3 <= data["candidates"] <= 3 * 201
     assert isinstance(data["rejections"], dict)
-    assert isinstance(data["seconds"], float)  # a JSON field of the contract, not a timing
+    assert sum(data["rejections"].values()) == data["candidates"] - 3
 
 
 def test_resolve_text_output(scene, capsys):

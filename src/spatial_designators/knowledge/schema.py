@@ -18,10 +18,11 @@ value (``types.plate.padding_m: must be a finite number >= 0, got nan``) and
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass
 from typing import Any
 
 from ..errors import FieldError, UnknownNameError
@@ -208,15 +209,11 @@ _SETTING_CHECKS: dict[str, Any] = {
 """Per settings key: a _Number, (count, _Number) for a list, an int minimum for integers, or
 a range of integers."""
 
-_SETTING_DEFAULTS: dict[str, float] = {
-    "directional_cone_rad": math.pi / 3.0,
-    "relation_holds_threshold": 0.5,
-    "facing_tolerance_rad": math.radians(15.0),
-    "aligned_tolerance_rad": math.radians(10.0),
-    "aligned_offset_m": 0.03,
+_SETTING_DEFAULTS: dict[str, Any] = {
+    f.name: f.default for f in dataclasses.fields(GlobalSettings) if f.default is not MISSING
 }
-"""Settings added after schema version 1 was written (issue 14's relations): a knowledge file
-without them gets these."""
+"""Settings added after schema version 1 was written (issue 14's relations; their defaults are
+:class:`GlobalSettings`'): a knowledge file without them gets these."""
 
 TYPE_KEYS = (
     "shape",

@@ -308,25 +308,43 @@ class RelationContext:
             "object type with geometry", type_name, self.world.object_types.names
         )
 
+    def has_geometry(self, placed: PlacedInfo) -> bool:
+        """Whether the placed object's type has collision geometry in the world's registry."""
+        return placed.type is not None and placed.type in self.world.object_types.names
+
+    def centre_offset_xy(self, placed: PlacedInfo) -> tuple[float, float]:
+        """The placed object's bounding-box centre in its own frame (0, 0 without geometry), m."""
+        if placed.type is None or not self.has_geometry(placed):
+            return (0.0, 0.0)
+        centre = self.world.object_types.shape(placed.type).box_in_object.center.position
+        return (float(centre[0]), float(centre[1]))
+
+    def centre_at(self, placed: PlacedInfo, pose: Pose) -> tuple[float, float]:
+        """Where its bounding-box centre goes when its frame is at ``pose``, world m."""
+        if placed.type is None or not self.has_geometry(placed):
+            return (pose.x, pose.y)
+        centre = pose @ self.world.object_types.shape(placed.type).box_in_object.center
+        return (centre.x, centre.y)
+
     def floor_z(self, placed: PlacedInfo) -> float:
         """The z (m) of the placed object's frame when it rests on the floor (0 yaw)."""
         from ..world import FLOOR_Z_M
 
-        if placed.type is None or placed.type not in self.world.object_types.names:
+        if placed.type is None or not self.has_geometry(placed):
             return FLOOR_Z_M
         points = self.world.object_types.shape(placed.type).points_in_object
         return FLOOR_Z_M - float(points[:, 2].min())
 
     def bottom_z(self, placed: PlacedInfo, pose: Pose) -> float:
         """The z (m) of the placed object's lowest point with its frame at ``pose``."""
-        if placed.type is None or placed.type not in self.world.object_types.names:
+        if placed.type is None or not self.has_geometry(placed):
             return pose.z
         points = self.world.object_types.shape(placed.type).points_in_object
         return pose.z + lowest_z(points, pose.orientation)
 
     def resting_z(self, placed: PlacedInfo, surface: Surface) -> float:
         """The z (m) of the placed object's frame when it rests on ``surface`` (0 yaw)."""
-        if placed.type is None or placed.type not in self.world.object_types.names:
+        if placed.type is None or not self.has_geometry(placed):
             return surface.top_z_m
         x, y = surface.center_xy_in_world
         return self.world.resting_pose(placed.type, x, y, 0.0, surface).z

@@ -232,10 +232,7 @@ def subject_at(ctx: RelationContext, designator: Designator, pose: Pose) -> Subj
     from .properties import single
 
     placed = ctx.placed(designator)
-    centre = (pose.x, pose.y)
-    if placed.type is not None and placed.type in ctx.world.object_types.names:
-        c = pose @ ctx.world.object_types.shape(placed.type).box_in_object.center
-        centre = (c.x, c.y)
+    centre = ctx.centre_at(placed, pose)
     return Subject(placed.name, placed, pose, centre, single(designator, "viewpoint"))
 
 

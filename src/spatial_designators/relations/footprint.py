@@ -141,30 +141,48 @@ def allowed_frame_box(
     )
 
 
+def turned_xy(points_xy: np.ndarray, yaw_rad: float) -> np.ndarray:
+    """Points ``(N, 2)`` turned by ``yaw_rad`` about the origin (an object frame's), m."""
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    pts = np.asarray(points_xy, dtype=float)
+    return np.column_stack([c * pts[:, 0] - s * pts[:, 1], s * pts[:, 0] + c * pts[:, 1]])
+
+
+def allowed_in(
+    region: SurfaceRegion, footprint: Footprint, yaws_in_world_rad: Iterable[float]
+) -> Any:
+    """Where the frame of an object with ``footprint`` may go so that it stays in ``region``.
+
+    The region eroded by the footprint (:func:`~..world.regions.allowed_region`), a shapely
+    geometry in the world, m: a round footprint (yaw-free but for its centre's offset) at every
+    yaw, intersected; any other by the convex hull of its outlines at all the yaws, exact for
+    one yaw and conservative between several.
+    """
+    import shapely
+
+    from ..world.regions import allowed_region
+
+    yaws = list(yaws_in_world_rad) or [0.0]
+    if footprint.is_round:
+        fits = None
+        for yaw in dict.fromkeys(yaws):
+            one = allowed_region(region, turned_xy(footprint.points_xy_m, yaw), footprint.radius_m)
+            fits = one if fits is None else fits.intersection(one)
+        return fits if fits is not None else shapely.Polygon()
+    turned = [turned_xy(footprint.points_xy_m, yaw) for yaw in yaws]
+    return allowed_region(region, np.concatenate(turned))
+
+
 def allowed_frame_region(
     surface: Surface, footprint: Footprint, yaws_in_world_rad: Iterable[float]
 ) -> SurfaceRegion:
     """Where the frame of an object with ``footprint`` may go on a surface of any shape.
 
-    The region eroded by the footprint (:func:`~..world.regions.allowed_region`): exact for
-    a round footprint and for one yaw; for several yaws the footprint is the convex hull of
-    its outlines at all of them, which is conservative between the sampled yaws. The result
-    is a region of kind ``"union"`` (possibly empty) in the world, m.
+    :func:`allowed_in` its region, as a region of kind ``"union"`` (possibly empty), m.
     """
-    from ..world.regions import SurfaceRegion, allowed_region
+    from ..world.regions import SurfaceRegion
 
-    if footprint.is_round:
-        offsets = footprint.points_xy_m
-    else:
-        turned = []
-        for yaw in yaws_in_world_rad:
-            c, s = math.cos(yaw), math.sin(yaw)
-            pts = footprint.points_xy_m
-            turned.append(
-                np.column_stack([c * pts[:, 0] - s * pts[:, 1], s * pts[:, 0] + c * pts[:, 1]])
-            )
-        offsets = np.concatenate(turned) if turned else footprint.points_xy_m
-    allowed = allowed_region(surface.region, offsets, footprint.radius_m)
+    allowed = allowed_in(surface.region, footprint, yaws_in_world_rad)
     return SurfaceRegion(allowed, "union", surface.top_z_m)
 
 
@@ -175,11 +193,7 @@ def footprint_in_world(footprint: Footprint, x_m: float, y_m: float, yaw_rad: fl
     """
     from ..world.regions import footprint_shape
 
-    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-    pts = footprint.points_xy_m
-    world = np.column_stack(
-        [x_m + c * pts[:, 0] - s * pts[:, 1], y_m + s * pts[:, 0] + c * pts[:, 1]]
-    )
+    world = turned_xy(footprint.points_xy_m, yaw_rad) + np.array([x_m, y_m])
     return footprint_shape(world, footprint.radius_m)
 
 

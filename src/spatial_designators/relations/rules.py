@@ -54,7 +54,7 @@ def choose_sampler(ctx: RelationContext, designator: Designator) -> SamplerName:
     if designator.get("context") == "table-setting":
         return "priority"
     for key, value in designator.properties:
-        relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+        relation = ctx.relations.for_value(ctx, key, value)
         if relation is not None and relation.sampler == "priority":
             return "priority"
     return "random"
@@ -109,7 +109,7 @@ def explain_vanished(
     """
     parts: list[tuple[str, list[Any]]] = []
     for key, value in designator.properties:
-        relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+        relation = ctx.relations.for_value(ctx, key, value)
         if relation is None:
             continue
         try:

@@ -228,7 +228,7 @@ def has_position(ctx: RelationContext, designator: Designator) -> bool:
     for key, value in designator.properties:
         if key == "on":
             return True
-        relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+        relation = ctx.relations.for_value(ctx, key, value)
         if relation is not None and not isinstance(relation, Facing):
             return True
     return False

@@ -55,7 +55,14 @@ from ..world.containers import (
     type_interior,
 )
 from .contract import Relation, Subject, fixed_yaws, refuse_itself, resting_at, soft_at_most
-from .footprint import ANY_YAW_SAMPLES, TURNING_KEYS, Footprint, placed_footprint
+from .footprint import (
+    ANY_YAW_SAMPLES,
+    TURNING_KEYS,
+    Footprint,
+    allowed_in,
+    footprint_in_world,
+    placed_footprint,
+)
 from .properties import single
 
 if TYPE_CHECKING:
@@ -78,13 +85,6 @@ FOOTPRINT_SCORE = 3.0
 TYPE_INTERIORS_KEPT = 64
 
 
-def _turned(points_xy: np.ndarray, yaw_rad: float) -> np.ndarray:
-    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-    return np.column_stack(
-        [c * points_xy[:, 0] - s * points_xy[:, 1], s * points_xy[:, 0] + c * points_xy[:, 1]]
-    )
-
-
 def allowed_frames(interior: Interior, shape: Footprint, yaws_in_world_rad: Sequence[float]) -> Any:
     """Where the frame may go so that the footprint lies in the shrunk interior (shapely, m).
 
@@ -92,20 +92,13 @@ def allowed_frames(interior: Interior, shape: Footprint, yaws_in_world_rad: Sequ
     """
     import shapely
 
-    from ..world.regions import SurfaceRegion, allowed_region
+    from ..world.regions import SurfaceRegion
 
     inner = interior.region.geometry.buffer(-WALL_CLEARANCE_M, join_style="mitre")
     if inner.is_empty:
         return shapely.Polygon()
     region = SurfaceRegion(inner, "union", interior.bottom_z_m)
-    if shape.is_round:
-        fits = None
-        for yaw in yaws_in_world_rad:
-            one = allowed_region(region, _turned(shape.points_xy_m, yaw), shape.radius_m)
-            fits = one if fits is None else fits.intersection(one)
-        return fits if fits is not None else shapely.Polygon()
-    turned = [_turned(shape.points_xy_m, yaw) for yaw in yaws_in_world_rad]
-    return allowed_region(region, np.concatenate(turned))
+    return allowed_in(region, shape, yaws_in_world_rad)
 
 
 class In(Relation):
@@ -269,8 +262,6 @@ class In(Relation):
         interior, m (the farthest vertex of the part outside).
         """
         import shapely
-
-        from .footprint import footprint_in_world
 
         name = refs[0]
         if subject.name == name:

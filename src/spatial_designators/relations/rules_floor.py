@@ -107,7 +107,7 @@ class FloorRooms:
     def _height_m(self, placed: PlacedInfo) -> float:
         """The top (m) of the height band that blocks the placed object: its own height."""
         types = self._ctx.world.object_types
-        if placed.type is not None and placed.type in types.names:
+        if placed.type is not None and self._ctx.has_geometry(placed):
             height = float(types.size_m(placed.type)[2])
         else:
             height = self._ctx.knowledge.settings.default_placed_size_m

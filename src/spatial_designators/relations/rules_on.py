@@ -168,7 +168,7 @@ def height(ctx: RelationContext, surface_name: str, designator: Designator) -> H
     surface = ctx.surface(surface_name)
     placed = ctx.placed(designator)
     resting = ctx.resting_z(placed, surface)
-    if placed.type is None or placed.type not in ctx.world.object_types.names:
+    if placed.type is None or not ctx.has_geometry(placed):
         return constant_height_generator(resting)
     shape = placed_footprint(ctx, placed)
 

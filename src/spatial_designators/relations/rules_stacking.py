@@ -55,7 +55,15 @@ from ..errors import InvalidInputError, NoCandidatesError
 from ..world.geometry import transform_points
 from .context import UnknownObjectError
 from .contract import Relation, Subject, fixed_yaws, refuse_itself, resting_at, soft_at_most
-from .footprint import ANY_YAW_SAMPLES, TURNING_KEYS, Footprint, placed_footprint
+from .footprint import (
+    ANY_YAW_SAMPLES,
+    TURNING_KEYS,
+    Footprint,
+    allowed_in,
+    footprint_in_world,
+    placed_footprint,
+    turned_xy,
+)
 from .rules_placed import reference_base_yaw
 
 if TYPE_CHECKING:
@@ -146,21 +154,6 @@ def centred_tolerance_m(ctx: RelationContext, face: TopFace) -> float:
     return max(CENTRED_TOLERANCE_FRACTION * face.radius_m, cell)
 
 
-def _turned(points_xy: np.ndarray, yaw_rad: float) -> np.ndarray:
-    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-    return np.column_stack(
-        [c * points_xy[:, 0] - s * points_xy[:, 1], s * points_xy[:, 0] + c * points_xy[:, 1]]
-    )
-
-
-def centre_offset_xy(ctx: RelationContext, placed: PlacedInfo) -> np.ndarray:
-    """The placed object's bounding-box centre in its own frame, ``(1, 2)``, m."""
-    if placed.type is None or placed.type not in ctx.world.object_types.names:
-        return np.zeros((1, 2))
-    centre = ctx.world.object_types.shape(placed.type).box_in_object.center.position
-    return np.array([[float(centre[0]), float(centre[1])]])
-
-
 def footprint_radius_m(shape: Footprint) -> float:
     """The equivalent radius ``sqrt(area / pi)`` of a footprint (a disc's own radius), m."""
     import shapely
@@ -190,25 +183,14 @@ def allowed_frames(
     """
     import shapely
 
-    from ..world.regions import allowed_region
-
-    region = face.region()
-    if shape.is_round:
-        fits = None
-        for yaw in yaws_in_world_rad:
-            one = allowed_region(region, _turned(shape.points_xy_m, yaw), shape.radius_m)
-            fits = one if fits is None else fits.intersection(one)
-    else:
-        turned = [_turned(shape.points_xy_m, yaw) for yaw in yaws_in_world_rad]
-        fits = allowed_region(region, np.concatenate(turned))
-    allowed = fits if fits is not None else shapely.Polygon()
+    allowed = allowed_in(face.region(), shape, yaws_in_world_rad)
     if carries(face, shape):
         tolerance = centred_tolerance_m(ctx, face) - _INSIDE_M
         cx, cy = face.centre_xy_in_world
-        offset = centre_offset_xy(ctx, placed)
+        offset = np.array([ctx.centre_offset_xy(placed)])
         centred = None
         for yaw in yaws_in_world_rad:
-            ox, oy = _turned(offset, yaw)[0]
+            ox, oy = turned_xy(offset, yaw)[0]
             disc = shapely.Point(cx - ox, cy - oy).buffer(tolerance, quad_segs=16)
             centred = disc if centred is None else centred.intersection(disc)
         if centred is not None:
@@ -318,8 +300,6 @@ class OnObject(Relation):
         it centred, :func:`carries`).
         """
         import shapely
-
-        from .footprint import footprint_in_world
 
         obj = refs[0]
         if subject.name == obj:

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..world.environments import GROUND_SNAP_M
-from .footprint import Footprint, footprint_in_world
+from .footprint import Footprint, footprint_in_world, turned_xy
 
 if TYPE_CHECKING:
     from ..world import Surface
@@ -69,11 +69,7 @@ def probe_points(footprint: Footprint, x_m: float, y_m: float, yaw_rad: float) -
     polygon's hull vertices), each :data:`INSET_M` closer to the centre. Plain numpy: this
     runs for every candidate (a shapely buffer per call cost 0.3 ms).
     """
-    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-    pts = footprint.points_xy_m
-    world = np.column_stack(
-        [x_m + c * pts[:, 0] - s * pts[:, 1], y_m + s * pts[:, 0] + c * pts[:, 1]]
-    )
+    world = turned_xy(footprint.points_xy_m, yaw_rad) + np.array([x_m, y_m])
     if footprint.is_round:
         r = max(footprint.radius_m - INSET_M, 0.0)
         angles = np.arange(RIM_PROBES) * (2.0 * math.pi / RIM_PROBES)

@@ -34,7 +34,7 @@ from ..costmaps.product import evaluation_order
 from ..designators import Rejected, Verdict
 from ..errors import InvalidDistributionError, NoCandidatesError
 from ..pose import Pose
-from .context import PlacedInfo, RelationContext
+from .context import RelationContext
 from .contract import Subject, subject_at
 from .footprint import placed_footprint
 from .support_check import FLAT_TOLERANCE_M, footprint_inside, ground_under, probe_points
@@ -56,14 +56,6 @@ RELATIONS_HOLD_PRIORITY = 6.2
 COLLISION_PRIORITY = 6
 #: After the collision check: that one rejects most candidates and costs half as much.
 SUPPORT_PRIORITY = 6.5
-
-
-def centre_xy(ctx: RelationContext, placed: PlacedInfo, pose: Pose) -> tuple[float, float]:
-    """Where the placed object's bounding-box centre goes when its frame is at ``pose``, m."""
-    if placed.type is None or placed.type not in ctx.world.object_types.names:
-        return (pose.x, pose.y)
-    centre = pose @ ctx.world.object_types.shape(placed.type).box_in_object.center
-    return (centre.x, centre.y)
 
 
 def _product_at(cm: LocationCostmap, x_m: float, y_m: float) -> float:
@@ -103,7 +95,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         if threshold is None or cm is None:
             return Verdict.UNKNOWN
         try:
-            x, y = centre_xy(ctx, placed, candidate)
+            x, y = ctx.centre_at(placed, candidate)
             if (x, y) == (candidate.x, candidate.y):
                 ratio = cm.value(x, y) / cm.max_value
             else:
@@ -118,7 +110,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         if not isinstance(candidate, Pose) or designator.get("for") is None:
             return Verdict.UNKNOWN
         placed = ctx.placed(designator)
-        if placed.type is None or placed.type not in ctx.world.object_types.names:
+        if placed.type is None or not ctx.has_geometry(placed):
             return Verdict.UNKNOWN
         if placed.in_world and placed.name is not None:
             report = ctx.world.contacts(placed.name, candidate)
@@ -147,7 +139,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
         yaw = candidate.yaw
         if not footprint_inside(surface, shape, candidate.x, candidate.y, yaw):
             return Rejected(f"footprint leaves {surface.name}")
-        if placed.type is None or placed.type not in ctx.world.object_types.names:
+        if placed.type is None or not ctx.has_geometry(placed):
             return Verdict.UNKNOWN
         ground = ground_under(ctx, surface, probe_points(shape, candidate.x, candidate.y, yaw))
         if ground.reason is not None:
@@ -162,7 +154,7 @@ def install(resolver: Resolver, ctx: RelationContext) -> None:
             return Verdict.UNKNOWN
         subject: Subject | None = None
         for key, value in designator.properties:
-            relation = ctx.relations.for_value(ctx, key, value) if key in ctx.relations else None
+            relation = ctx.relations.for_value(ctx, key, value)
             if relation is None:
                 continue
             if subject is None:
