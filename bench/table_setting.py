@@ -73,6 +73,9 @@ def main(runs: int = 7, robot: str = "pr2") -> None:
     cluttered = [run_once(seed, robot, clutter=1 + seed % 3) for seed in range(seeds)]
     out["clutter_seeds"] = seeds
     out["clutter_success_rate"] = round(sum(r[3] for r in cluttered) / seeds, 3)
+    out["clutter_failed_seeds"] = [seed for seed, r in enumerate(cluttered) if not r[3]]
+    out["clutter_s_median"] = round(statistics.median(r[0] for r in cluttered), 3)
+    out["clutter_s_max"] = round(max(r[0] for r in cluttered), 3)
     out["targets_issue15"] = {"sets8_over_sets4_ratio": 2.5, "clutter_success_rate": 0.98}
     print(json.dumps(out))
 

@@ -1,10 +1,13 @@
-"""The PR2's 4-set table setting reproduces reports recorded before the world/robot redesign.
+"""The PR2's 4-set table setting reproduces the reports recorded for seeds 0, 1 and 2.
 
-``tests/data/pr2_reports/seed_S.json`` were written by this library (issue 11 landed, before
-issue 12's redesign) for seeds 0, 1 and 2. A refactoring that keeps behaviour gives the same
-objects in the same order, on the same supports, at the same positions (to 0.1 mm), with the same
-arms and base poses (to 0.1 mm / 1e-4 rad). Re-record only for a deliberate behaviour change,
-and say so in the commit.
+``tests/data/pr2_reports/seed_S.json`` were written by this library: first with issue 11
+landed (they held through issues 12 to 14), re-recorded for issue 15, a deliberate behaviour
+change (each set solved as an arrangement, staging spread over the surfaces by a fill budget,
+a pick's closest-corner search given up after 10 rejections: the same 16 objects on the same
+supports, at other poses). A refactoring that keeps behaviour gives the same objects in the same
+order, on the same supports, at the same positions (to 0.1 mm), with the same arms and base
+poses (to 0.1 mm / 1e-4 rad). Re-record only for a deliberate behaviour change, and say so in
+the commit.
 """
 
 from __future__ import annotations

@@ -80,30 +80,12 @@ def test_cluttered_table():
         check_report(world, report)
 
 
-#: Seeds whose fork finds no spot the robot can put it down at: its plate would have to move
-#: (issue 15's joint placement of a set, still open).
-CLUTTER_OPEN_SEEDS = {16, 19}
-
-
-@pytest.mark.parametrize(
-    "seed",
-    [
-        pytest.param(
-            s,
-            marks=pytest.mark.xfail(
-                strict=True, reason="issue 15: the set must be placed jointly (open)"
-            ),
-        )
-        if s in CLUTTER_OPEN_SEEDS
-        else s
-        for s in range(20)
-    ],
-)
+@pytest.mark.parametrize("seed", range(20))
 def test_cluttered_tables_succeed_for_20_seeds(seed):
     """1 to 3 random clutter objects (cereal boxes, bottles) on the island: every set is laid.
 
-    A plate whose slot the clutter blocks takes a layout with more slots (shifted along the
-    edge); a crowded fork, knife or cup is sampled at random instead of best cell first.
+    Each set is arranged jointly: a plate whose fork or knife the clutter leaves no room (or
+    no reachable spot) moves, or its layout shifts along the edge.
     """
     clutter = 1 + seed % 3
     with load_scene(kitchen_scene()) as world:
@@ -111,15 +93,18 @@ def test_cluttered_tables_succeed_for_20_seeds(seed):
         assert report.success, report.summary()
         assert len(report.placements) == 16
         check_report(world, report)
+        assert [s.objects[0] for s in report.sets] == ["plate-1", "plate-2", "plate-3", "plate-4"]
+        assert all(s.arranged for s in report.sets)
 
 
 def test_eight_sets_succeed():
-    """32 items do not fit the sink counter at setup: the rest is staged on the dining table."""
+    """32 items crowd the sink counter at setup: the rest is staged on the dining table."""
     with load_scene(kitchen_scene()) as world:
         report = TableSetting(world, TableSettingConfig(sets=8, seed=0)).run()
         assert report.success, report.summary()
         assert len(report.placements) == 32
         check_report(world, report)
+        assert len(report.sets) == 8 and all(s.arranged for s in report.sets)
 
 
 def test_forks_and_knives_around_one_plate():
@@ -181,6 +166,13 @@ def test_cli_writes_report_and_pictures(tmp_path, capsys):
             "base", "arm", "candidates", "rejections", "ms",
         }  # fmt: skip
         assert p["support"] == "kitchen_island_surface" and p["arm"] in ("left", "right")
+    assert [a["objects"] for a in data["arrangements"]] == [
+        ["plate-1", "cup-1", "fork-1", "knife-1"],
+        ["plate-2", "cup-2", "fork-2", "knife-2"],
+    ]
+    for a in data["arrangements"]:
+        assert a["arranged"] is True and set(a["designators"]) == set(a["objects"])
+        assert a["candidates"] >= 4 and a["failures"] == []
     names = {p.name for p in out.iterdir()}
     assert {"report.json", "table_top_view.png", "table_3d.png"} <= names
     assert len([n for n in names if n.startswith("costmap_")]) == 8

@@ -161,3 +161,48 @@ def test_top_view_draws_the_robot_footprint(world):
     green = (image == (60, 160, 60)).all(axis=2)
     rows = green.any(axis=1).nonzero()[0]
     assert 0.6 <= (rows.max() - rows.min()) * 0.01 <= 0.72
+
+
+def test_robot_boxes_cover_the_links_and_put_the_robot_back(world):
+    before = (world.robot_base, world.joint_positions())
+    boxes = world.robot_boxes()
+    assert boxes.shape[1:] == (2, 3) and len(boxes) >= 20
+    assert (boxes[:, 0] <= boxes[:, 1]).all()
+    palm = world.robot_link_pose("r_gripper_palm_link").position
+    assert any(((b[0] <= palm) & (palm <= b[1])).all() for b in boxes)
+    moved = world.robot_boxes(base=(3.0, -2.0, 0.0), joint_positions={TORSO: 0.3})
+    # the whole robot moved by (2.5, -3.0) in x-y and turned: every box is near (3, -2)
+    centres = moved.mean(axis=1)
+    assert (abs(centres[:, 0] - 3.0) < 1.2).all() and (abs(centres[:, 1] + 2.0) < 1.2).all()
+    assert moved[:, 1, 2].max() > boxes[:, 1, 2].max() + 0.05  # the torso went up 0.1 m
+    assert (world.robot_base, world.joint_positions()) == before
+
+
+def test_a_kept_arm_solution_stays_free_until_an_object_is_in_its_way():
+    from spatial_designators import SpatialReasoner
+    from spatial_designators.designators import LocationDesignator
+
+    with World(visual_shapes=False) as w:
+        w.add_environment("kitchen")
+        w.add_robot("pr2", base=(0.45, 0.6, 0.0))
+        w.add_object("cup-1", "cup", (1.5, 0.8))
+        reasoner = SpatialReasoner(w, seed=2)
+        robot = reasoner.robot
+        d = LocationDesignator([("for", "cup-1")], resolver=reasoner.resolver)
+        solution = robot.put_down_solution(d, w.object_pose("cup-1"))
+        assert solution is not None
+        joints = solution.joint_map()
+        checker = robot.checker
+        assert checker.still_free(solution.base, solution.arm, joints, ("cup-1",))
+        # the cup itself touches the gripper: not allowed, it is not free
+        assert not checker.still_free(solution.base, solution.arm, joints)
+        w.add_object("plate-1", "plate", (-1.0, 1.5))  # on the island, behind the robot
+        assert checker.still_free(solution.base, solution.arm, joints, ("cup-1",))
+        boxes = checker.solution_boxes(solution.base, solution.arm, joints)
+        far = w.object("plate-1").aabb_in_world
+        assert all((b[0] > far.max_m).any() or (b[1] < far.min_m).any() for b in boxes)
+        # a cereal box standing where the robot's base is
+        w.add_object("cereal-1", "cereal", (solution.base[0], solution.base[1], 0.0))
+        assert not checker.still_free(solution.base, solution.arm, joints, ("cup-1",))
+        with pytest.raises(InvalidInputError, match="lacks"):
+            checker.still_free(solution.base, solution.arm, {}, ("cup-1",))

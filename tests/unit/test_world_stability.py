@@ -76,3 +76,48 @@ def test_object_designators_ground_in_the_world(world):
     assert resolver.object("((type cup) (on kitchen_island_surface))").reference() == "cup-1"
     with pytest.raises(DesignatorResolutionError):
         resolver.object("((type plate) (on kitchen_island_surface))").reference()
+
+
+def test_a_check_simulates_only_the_objects_that_can_touch_the_checked_one(world):
+    """Free fall reaches g t^2 / 2 in t: farther objects are left out, touching ones kept."""
+    from spatial_designators.world.stability import interacting
+
+    world.add_object("cup-2", "cup", (1.5, 0.8 + 0.13 + 0.045))  # beside plate-1's rim
+    # plate-2's rim is 0.04 m from plate-1's: within a 0.1 s fall (0.049 m) + 0.02 m margin,
+    # beyond a 0.01 s one (0.0005 m + 0.02 m)
+    assert interacting(world, ["plate-1"], 0.1) == {"plate-1", "cup-2", "plate-2"}
+    assert interacting(world, ["plate-1"], 0.01) == {"plate-1", "cup-2"}
+    # cup-2 is 0.3 m from plate-2: it reaches it only through plate-1 (transitively)
+    assert interacting(world, ["cup-2"], 0.1) == {"plate-1", "cup-2", "plate-2"}
+    assert interacting(world, ["cup-1"], 0.1) == {"cup-1"}  # alone on the island
+    assert "cup-1" in interacting(world, ["plate-1"], 1.0)  # 4.9 m of fall reach everything
+    world.add_object("cup-3", "cup", (-1.0, 1.5, 1.2))  # 0.2 m above cup-1: it lands on it
+    assert interacting(world, ["cup-1"], 0.25) == {"cup-1", "cup-3"}
+
+
+def test_the_checker_answers_as_a_simulation_of_all(world):
+    """Same verdicts; the solver's round-off differs with the bodies simulated (sub-mm)."""
+    world.add_object("cup-2", "cup", (1.5, 0.5, 1.2))  # falls onto plate-2
+    world.add_object("cup-3", "cup", (-1.0, 2.5, 1.4))  # falls, far from the others
+    with StabilityChecker(world) as checker:
+        everything = checker.displacements(None, 0.3)
+        for name in ("plate-1", "plate-2", "cup-1", "cup-2", "cup-3"):
+            alone = checker.displacements([name], 0.3)[name]
+            assert (alone < 0.01) == (everything[name] < 0.01), name
+            assert alone == pytest.approx(everything[name], abs=1e-3), name
+        assert everything["cup-2"] > 0.1 and everything["cup-3"] > 0.1
+
+
+def test_the_checker_refuses_unknown_and_held_objects(world):
+    from spatial_designators.errors import UnknownNameError
+
+    palm = world.robot_link_pose("r_gripper_palm_link")
+    world.add_object("cup-2", "cup", (palm.x - 0.12, palm.y, palm.z))
+    world.attach("cup-2", "r_gripper_palm_link")
+    before = state(world)
+    with StabilityChecker(world) as checker:
+        with pytest.raises(UnknownNameError, match="plate-1"):
+            checker.displacements(["plate-9"])
+        with pytest.raises(InvalidInputError, match="held by the robot"):
+            checker.displacements(["cup-2"])
+    assert state(world) == before

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from ..errors import InvalidInputError
 from ..pose import Pose, quaternion_from_axis_angle
 from .pr2 import PR2_LEFT_PARK, PR2_RIGHT_PARK
 
@@ -250,6 +251,50 @@ class ReachChecker:
             (c.category == "environment" or c.body not in allowed) and c.part not in ignored
             for c in report.penetrating("environment", "object")
         )
+
+    def still_free(
+        self,
+        base: BaseXYYaw,
+        arm: str,
+        joint_positions: Mapping[str, float],
+        allowed_objects: Iterable[str] = (),
+    ) -> bool:
+        """Whether a solution found earlier is still collision-free in the world as it is now.
+
+        ``base`` (m, m, rad), ``arm`` and ``joint_positions`` (torso m and arm rad by URDF
+        name, :meth:`ArmSolution.joint_map`, a placement's ``joint_positions``): the base check
+        with parked arms and the arm check at those joints, as when it was found; its IK stays
+        valid (the robot's kinematics do not change). One ms instead of a new base search's
+        tens: a scene that gains objects away from the robot keeps its solutions.
+
+        Raises:
+            InvalidInputError: ``joint_positions`` lacks one of the arm's joints.
+        """
+        names = self.kinematics.arm_joint_names(arm)
+        missing = [n for n in names if n not in joint_positions]
+        if missing:
+            raise InvalidInputError(f"joint_positions lacks the {arm} arm's joints {missing}")
+        joints = tuple(float(joint_positions[n]) for n in names)
+        torso = joint_positions.get(self.torso_joint) if self._torso_heights else None
+        return self.base_is_free(base) and self.arm_is_free(
+            base, arm, joints, allowed_objects, torso
+        )
+
+    def solution_boxes(
+        self, base: BaseXYYaw, arm: str, joint_positions: Mapping[str, float]
+    ) -> np.ndarray:
+        """The robot's link boxes ``(n, 2, 3)`` (m) in both checks of :meth:`still_free`.
+
+        At ``base`` with parked arms, and with ``arm`` at ``joint_positions``: an object whose
+        bounding box meets none of them cannot change :meth:`still_free`'s answer.
+        """
+        joints = dict(self._park)
+        joints.update({k: float(v) for k, v in joint_positions.items()})
+        if not self._torso_heights:
+            joints.pop(self.torso_joint, None)
+        parked = self.world.robot_boxes(base=base, joint_positions=self._park or None)
+        reaching = self.world.robot_boxes(base=base, joint_positions=joints)
+        return np.concatenate([parked, reaching])
 
     # --- solving -----------------------------------------------------------------------------
 

@@ -4,6 +4,12 @@ Plates go side by side in rows along the counter (the far row first with a robot
 grasped at the near rim), then the other objects at random collision-free spots; with a robot,
 every spot must be reachable (``(reachable-by TYPE)``, the world robot's type) and must leave
 every plate already laid reachable. Setup is not part of the scenario's timings.
+
+Two shortcuts keep a crowded setup (8 sets: 32 objects) cheap, both exact because setup only
+adds objects: a plate's grasp found once is kept while the new objects leave its base and arm
+collision-free (a 1 ms check instead of a base search of tens of ms per plate per object), and a
+place (a surface, or one half of it) where an object found no spot is not searched again for
+objects at least as large in both directions: the failure is searched and reported once.
 """
 
 from __future__ import annotations
@@ -11,6 +17,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from ..designators import LocationDesignator
 from ..errors import DesignatorResolutionError
@@ -21,10 +29,20 @@ from .report import Failure
 if TYPE_CHECKING:
     from ..pose import Pose
     from ..reasoner import SpatialReasoner
+    from ..robot.reachability import ArmSolution
     from ..world import World
 
 LAY_OUT_TRIES = 10
 """Spots tried per object at setup before it counts as blocking every waiting plate."""
+STAGING_FILL = 0.5
+"""Share of a staging surface's area that objects laid at random may cover before the next
+surface is preferred. Random sequential placement jams near 0.55 (discs: the random sequential
+adsorption limit 0.547): beyond about half, each spot costs many rejected draws, and the robot
+can hardly reach between the objects."""
+BOX_MARGIN_M = 0.01
+"""Margin of the box test of a kept grasp, m (beyond pybullet's own collision margins)."""
+STAGING_BASE_CANDIDATES = 4
+"""Base poses fully checked (IK) per staging spot's reachability, instead of the robot's 12."""
 
 
 def robot_type(world: World) -> str:
@@ -34,11 +52,21 @@ def robot_type(world: World) -> str:
 
 
 class Layout:
-    """Lays objects out on surfaces of ``world`` with ``reasoner``'s designators."""
+    """Lays objects out on surfaces of ``world`` with ``reasoner``'s designators.
+
+    Not thread-safe: one layout per thread (it changes the world and keeps caches of it).
+    """
 
     def __init__(self, world: World, reasoner: SpatialReasoner) -> None:
         self.world = world
         self.reasoner = reasoner
+        #: The grasp found for each plate laid (None: no robot); kept while it stays free.
+        self._grasps: dict[str, ArmSolution | None] = {}
+        #: The robot's link boxes in each kept grasp (see :meth:`_still_reachable`).
+        self._grasp_boxes: dict[str, np.ndarray] = {}
+        #: Per place tried (surface, half or ""), the footprints (short, long side, m) that
+        #: found no spot there: the place is full for anything at least as large.
+        self._full: dict[tuple[str, str], list[tuple[float, float]]] = {}
 
     def lay_out(
         self,
@@ -52,8 +80,30 @@ class Layout:
         Plates go side by side first; then the biggest footprints first, so the small ones
         fill the gaps (with a robot: the reverse order of picking, each spot checked
         reachable). An object that finds no spot there goes to the first of ``spill_over``
-        (other surfaces) that has one: 32 items do not fit the sink counter.
+        (other surfaces) that has one: 32 items do not fit the sink counter. A place already
+        full for a footprint at most as large is skipped (see the module docstring); an object
+        no place takes is one :class:`Failure`.
         """
+        robot = self.reasoner.robot if self.world.robot is not None else None
+        if robot is None:
+            return self._lay_out(names_types, surface, counter, spill_over)
+        # a staging spot only needs some easy grasp: one that takes more base poses than
+        # STAGING_BASE_CANDIDATES is skipped for another spot (a failing full search costs
+        # ~100 ms; the robot's own put-down searches keep their limit)
+        limit = robot.max_base_candidates
+        robot.max_base_candidates = min(limit, STAGING_BASE_CANDIDATES)
+        try:
+            return self._lay_out(names_types, surface, counter, spill_over)
+        finally:
+            robot.max_base_candidates = limit
+
+    def _lay_out(
+        self,
+        names_types: list[tuple[str, str]],
+        surface: str,
+        counter: str,
+        spill_over: Sequence[str],
+    ) -> list[Failure]:
         failures = []
 
         def area(item: tuple[str, str]) -> float:
@@ -66,33 +116,83 @@ class Layout:
         # With a robot, lay in the reverse order of picking: when an object is checked for
         # reachability here, the objects around it are exactly those still there at its pick.
         order = names_types[::-1] if robot_picks else sorted(names_types, key=area)
+        budgets = self._budgets([surface, *spill_over])
         for name, item_type in order:
             if name in self.world.object_names:
                 continue
             d = self.reasoner.location(f"((on {surface}) (for {name}) (sampler random))")
-            tries = [d]
+            tries = [((surface, ""), d)]
+            reachable = ("reachable-by", robot_type(self.world))
             if robot_picks:
                 # the robot must be able to pick it up: plates (grasped at the near rim) on the
                 # far half of the counter, the small things on the half facing the robot; when
                 # that half is full, anywhere on the counter the robot reaches
                 near, far = self._sides_facing_robot(surface)
                 half = far if item_type == "plate" else near
-                reachable = ("reachable-by", robot_type(self.world))
-                tries = [d.with_properties(("side", half), reachable), d.with_properties(reachable)]
+                tries = [
+                    ((surface, half), d.with_properties(("side", half), reachable)),
+                    ((surface, ""), d.with_properties(reachable)),
+                ]
             for other in spill_over:
                 spilled = self.reasoner.location(f"((on {other}) (for {name}) (sampler random))")
                 if robot_picks:
-                    spilled = spilled.with_properties(("reachable-by", robot_type(self.world)))
-                tries.append(spilled)
-            for k, description in enumerate(tries):
+                    spilled = spilled.with_properties(reachable)
+                tries.append(((other, ""), spilled))
+            extent = self._extent(item_type)
+            footprint = extent[0] * extent[1]
+            # the surfaces with room in their budget first (in order), then the others
+            tries.sort(key=lambda t: budgets.get(t[0][0], 0.0) < footprint)
+            open_tries = [(place, t) for place, t in tries if not self._is_full(place, extent)]
+            error: str | None = None
+            for place, description in open_tries:
                 try:
                     self._lay_one(name, item_type, description, check_plates=robot_picks)
+                    budgets[place[0]] = budgets.get(place[0], 0.0) - footprint
                     break
                 except DesignatorResolutionError as e:
-                    if k == len(tries) - 1:
-                        first = tries[0].description_text()
-                        failures.append(Failure(name, item_type, first, "setup", str(e)))
+                    self._full.setdefault(place, []).append(extent)
+                    error = str(e)
+            else:
+                first = tries[0][1].description_text()
+                if error is None:
+                    places = ", ".join(p[0] + (f" ({p[1]} half)" if p[1] else "") for p, _ in tries)
+                    error = (
+                        f"no staging place has room for a {item_type}: {places} found no spot "
+                        "for an object at most as large"
+                    )
+                failures.append(Failure(name, item_type, first, "setup", error))
         return failures
+
+    def _budgets(self, surfaces: Sequence[str]) -> dict[str, float]:
+        """Per staging surface, the footprint area it may still take at random, m^2.
+
+        :data:`STAGING_FILL` of its area, minus the bounding-box footprints of the objects
+        standing on it (the row of plates, clutter).
+        """
+        out = {}
+        for name in surfaces:
+            surface = self.world.surface(name)
+            used = 0.0
+            for other in self.world.object_names:
+                box = self.world.object(other).aabb_in_world
+                x, y, _ = box.center_m
+                below = self.world.surface_below(x, y, box.min_m[2] + 0.01)
+                if below is not None and below.name == name:
+                    sx, sy, _ = box.size_m
+                    used += sx * sy
+            out[name] = STAGING_FILL * surface.region.area_m2 - used
+        return out
+
+    def _extent(self, item_type: str) -> tuple[float, float]:
+        """The footprint's short and long side, m."""
+        sx, sy, _ = self.world.object_types.size_m(item_type)
+        return (min(sx, sy), max(sx, sy))
+
+    def _is_full(self, place: tuple[str, str], extent: tuple[float, float]) -> bool:
+        """Whether ``place`` found no spot for a footprint at most as large as ``extent``."""
+        return any(
+            a <= extent[0] + 1e-9 and b <= extent[1] + 1e-9 for a, b in self._full.get(place, ())
+        )
 
     def _lay_one(
         self, name: str, item_type: str, d: LocationDesignator, *, check_plates: bool
@@ -117,7 +217,7 @@ class Layout:
                 for n in self.world.object_names
                 if n != name and self.world.object_type(n) == "plate"
             ]
-            if all(self._reachable(p, self.world.object_pose(p)) for p in plates):
+            if all(self._still_reachable(p, name) for p in plates):
                 return
             self.world.remove_object(name)  # it would block a plate's grasp
             nxt = current.next_solution()
@@ -127,6 +227,30 @@ class Layout:
         raise DesignatorResolutionError(
             d.description_text(), LAY_OUT_TRIES, {}, "every spot tried blocks a plate"
         )
+
+    def _still_reachable(self, plate: str, added: str) -> bool:
+        """Whether the robot can still grasp ``plate`` now that ``added`` was laid.
+
+        Its kept grasp holds when ``added``'s bounding box meets none of the robot's link boxes
+        in it (the only change since the grasp was last found free), or when it is checked
+        free again; else a new grasp is searched.
+        """
+        grasp = self._grasps.get(plate)
+        if grasp is not None:
+            checker = self.reasoner.robot.checker
+            boxes = self._grasp_boxes.get(plate)
+            if boxes is None:
+                boxes = checker.solution_boxes(grasp.base, grasp.arm, grasp.joint_map())
+                self._grasp_boxes[plate] = boxes
+            box = self.world.object(added).aabb_in_world
+            lo = np.asarray(box.min_m) - BOX_MARGIN_M
+            hi = np.asarray(box.max_m) + BOX_MARGIN_M
+            apart = np.any((boxes[:, 0] > hi) | (boxes[:, 1] < lo), axis=1)
+            if bool(np.all(apart)):
+                return True
+            if checker.still_free(grasp.base, grasp.arm, grasp.joint_map(), (plate,)):
+                return True
+        return self._reachable(plate, self.world.object_pose(plate))
 
     def _row_of_plates(self, names: list[str], surface_name: str) -> None:
         """Plates side by side in rows along the long axis of the counter.
@@ -180,11 +304,17 @@ class Layout:
                     break
 
     def _reachable(self, name: str, pose: Pose) -> bool:
-        """Whether the robot (if any) could put object ``name`` at ``pose`` (so pick it)."""
+        """Whether the robot (if any) could put object ``name`` at ``pose`` (so pick it).
+
+        The solution found is kept as the object's grasp (see :meth:`_still_reachable`).
+        """
         if self.world.robot is None:
             return True
         designator = LocationDesignator([("for", name)], resolver=self.reasoner.resolver)
-        return self.reasoner.robot.put_down_solution(designator, pose) is not None
+        solution = self.reasoner.robot.put_down_solution(designator, pose)
+        self._grasps[name] = solution
+        self._grasp_boxes.pop(name, None)
+        return solution is not None
 
     def _sides_facing_robot(self, surface_name: str) -> tuple[str, str]:
         """The halves of a surface, across its short axis, near and far from the robot."""

@@ -9,7 +9,15 @@
                      "candidates": int, "rejections": {...}, "ms": float,
                      "resolution_ms": float, "displacement_m": float, "stable": bool}],
      "failures": [{"object", "type", "designator", "stage", "message"}],
+     "arrangements": [{"objects": ["plate-1", "cup-1", ...], "arranged": bool,
+               "designators": {"plate-1": "((on ...))", ...}, "candidates": int,
+               "backtracks": int, "ms": float, "failures": ["fork-1: ...", ...]}],
      "interrupted": bool, "files": ["costmap_01_plate-1.png", ...]}
+
+``arrangements`` has one entry per set of several objects: whether it was solved as an arrangement
+(``designators``: what each object was arranged with, e.g. the plate's shifted
+``(object-count N)``), the search's candidates, backtracks and wall time, and when it was not,
+why (then it was laid object by object). ``resolution_s`` includes the arrangements' time.
 
 ``success`` is true when every object of every set was placed and is stable (never for an
 interrupted run). ``interrupted`` is true when the run was stopped (Ctrl-C) before its end: the
@@ -100,6 +108,41 @@ class Failure:
         }
 
 
+@dataclass(frozen=True)
+class SetRecord:
+    """One set's arrangement search (see :mod:`.table_setting`).
+
+    Attributes:
+        objects: The set's objects, in the order they are laid.
+        arranged: Whether an arrangement was found (the set was laid at its poses).
+        designators: Per object, the designator it was arranged with (empty when not).
+        candidates: Candidates judged by the search (all attempts' last one).
+        backtracks: Alternatives tried after failures (the last attempt's).
+        ms: Wall time of every attempt, ms.
+        failures: When not arranged: the diagnosis, ``"object: message"`` each.
+    """
+
+    objects: tuple[str, ...]
+    arranged: bool
+    designators: dict[str, str]
+    candidates: int
+    backtracks: int
+    ms: float
+    failures: tuple[str, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``arrangements[]`` entry of report.json."""
+        return {
+            "objects": list(self.objects),
+            "arranged": self.arranged,
+            "designators": dict(self.designators),
+            "candidates": self.candidates,
+            "backtracks": self.backtracks,
+            "ms": self.ms,
+            "failures": list(self.failures),
+        }
+
+
 @dataclass
 class TableSettingReport:
     """Everything a run did.
@@ -109,6 +152,7 @@ class TableSettingReport:
         expected: How many objects were to be laid.
         placements: The laid objects, in order.
         failures: What could not be set up or laid, with diagnostics.
+        sets: Each set's arrangement search, in order.
         seconds: Wall time of the whole run, s.
         interrupted: The run was stopped (KeyboardInterrupt) before its end.
         files: The pictures written beside report.json (names in its folder).
@@ -118,6 +162,7 @@ class TableSettingReport:
     expected: int = 0
     placements: list[PlacementRecord] = field(default_factory=list)
     failures: list[Failure] = field(default_factory=list)
+    sets: list[SetRecord] = field(default_factory=list)
     seconds: float = 0.0
     interrupted: bool = False
     files: list[str] = field(default_factory=list)
@@ -134,8 +179,9 @@ class TableSettingReport:
 
     @property
     def resolution_s(self) -> float:
-        """Time spent resolving designators, s."""
-        return sum(p.resolution_ms for p in self.placements) / 1000.0
+        """Time spent resolving designators and arranging sets, s."""
+        laid = sum(p.resolution_ms for p in self.placements)
+        return (laid + sum(s.ms for s in self.sets)) / 1000.0
 
     def to_json(self) -> dict[str, Any]:
         """The content of report.json."""
@@ -148,6 +194,7 @@ class TableSettingReport:
             "seed": self.config.seed,
             "placements": [p.to_json() for p in self.placements],
             "failures": [f.to_json() for f in self.failures],
+            "arrangements": [s.to_json() for s in self.sets],
             "interrupted": self.interrupted,
             "files": list(self.files),
         }

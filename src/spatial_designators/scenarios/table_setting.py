@@ -10,6 +10,18 @@ there (the ``reachable-by`` check does both at once and reports base, arm and jo
 (detach), and check that it is stable: a short physics simulation in a robot-free mirror must
 move it less than 1 cm. Without a robot in the scene the objects are moved directly.
 
+Each set (a plate and the objects that go with it) is first solved as an arrangement
+(:meth:`SpatialReasoner.arrange <spatial_designators.reasoner.SpatialReasoner.arrange>`) on the
+table as it is, with the sets already laid and the clutter: the plate, cup, fork and knife are
+placed jointly, so a plate whose slot leaves no room for its cutlery (a cereal box beside it,
+the robot's arm blocked) moves to another pose of its slot, or to another slot, instead of the
+fork failing after it. When a set has no arrangement, its plate's layout shifts along the edge
+(``(object-count N + 1)`` .. ``N + 3``: other slot points), then the cutlery is sampled at
+random rather than best cells first. The robot then lays the set object by object at the
+arranged poses (each put-down solution checked again in the world as it is then; when one no
+longer holds, that object's designator is resolved anew). A set without any arrangement is laid
+object by object as the thesis does.
+
 A failure of one placement is recorded with the designator's diagnostics; the scenario goes on
 (or stops, with ``stop_on_failure``) and never raises for it.
 """
@@ -35,11 +47,12 @@ from .items import cutlery_items as cutlery_items
 from .items import put_down_designator as put_down_designator
 from .items import set_items as set_items
 from .layout import Layout, robot_type
-from .report import Failure, PlacementRecord, TableSettingReport
+from .report import Failure, PlacementRecord, SetRecord, TableSettingReport
 from .run_outputs import output_folder, picture_name, write_interrupted
 from .run_outputs import write_outputs as write_outputs
 
 if TYPE_CHECKING:
+    from ..arrangements import Arrangement
     from ..outputs import OutputFolder
     from ..world import World
 
@@ -55,6 +68,15 @@ ROBOT_START_BASES: dict[str, tuple[float, float, float]] = {
 CLUTTER_TYPES = ("cereal", "bottle")
 #: Layouts with more slots a plate tries when its own slot is blocked (clutter on the table).
 SHIFTED_LAYOUTS = 3
+#: Candidates in a row a pick's closest-corner (priority) search may reject before the pick
+#: draws over the whole reach ring instead.
+PICK_CORNER_TRIES = 10
+#: Bounds of one set's arrangement search: candidates judged, and alternative poses per object
+#: (a plate's next poses are the other free slot points, then cells beside its own).
+SET_MAX_CANDIDATES = 3000
+SET_MAX_ALTERNATIVES = 1
+#: Put-downs the robot cannot do in a row after which an object fails in one set attempt.
+SET_UNREACHABLE_IN_A_ROW = 5
 
 
 class TableSetting:
@@ -149,13 +171,22 @@ class TableSetting:
             f"((name {item.name}) (type {item.type}))"
         ).reference()
         # the closest free floor first (priority), then, if that corner fails, random draws
-        # over the whole reach ring
+        # over the whole reach ring. The corner's cells are neighbours: when PICK_CORNER_TRIES
+        # in a row fail there, the rest of it fails too (a cup beside the plate blocks the arm
+        # from that side), so it is given up early instead of after the resolver's 200.
+        resolver = self.reasoner.resolver
+        limit = resolver.max_consecutive_rejections
+        resolver.max_consecutive_rejections = min(limit, PICK_CORNER_TRIES)
         try:
             reach, candidates, rejections = self._resolve(
                 f"((to reach) (obj {found}) (sampler priority))"
             )
-        except DesignatorResolutionError:
+        except DesignatorResolutionError as e:
+            resolver.max_consecutive_rejections = limit
             reach, candidates, rejections = self._resolve(f"((to reach) (obj {found}))")
+            candidates += e.candidates
+        finally:
+            resolver.max_consecutive_rejections = limit
         seconds = time.perf_counter() - start
         if reach.base is None or reach.arm is None or reach.joint_positions is None:
             raise DesignatorResolutionError(
@@ -166,31 +197,39 @@ class TableSetting:
         self.world.attach(found, self.reasoner.robot.kinematics.tool_frame_name(reach.arm))
         return candidates, rejections, seconds
 
-    def place(self, item: TableItem, checker: StabilityChecker) -> PlacementRecord:
-        """Lay one object; raises SpatialDesignatorError (with diagnostics) on failure."""
+    def place(
+        self,
+        item: TableItem,
+        checker: StabilityChecker,
+        planned: Placement | None = None,
+        planned_designator: str | None = None,
+    ) -> PlacementRecord:
+        """Lay one object; raises SpatialDesignatorError (with diagnostics) on failure.
+
+        ``planned``: its pose from the set's arrangement (``planned_designator`` the
+        designator it was arranged with), used when the put-down can still be done there in
+        the world as it is now; else (or without) the object's designator is resolved.
+        """
         start = time.perf_counter()
         robot = self.world.robot is not None
         resolution_s = 0.0
         pick_candidates, pick_rejections = 0, dict[str, int]()
         if robot:
             pick_candidates, pick_rejections, resolution_s = self._pick(item)
-        designator = self.reasoner.location(item.designator)
-        if robot and item.type != "plate":
-            designator = designator.with_properties(("reachable-by", robot_type(self.world)))
+        designator = self.reasoner.location(self._designator_text(item))
         description = designator.description_text()
         try:
             t = time.perf_counter()
-            layouts = self._layouts(item, description)
-            for attempt, text in enumerate(layouts):
-                try:  # a plate whose slot clutter blocks: the slots shift along the edge
-                    placement, candidates, rejections = self._resolve(
-                        designator if attempt == 0 else text
-                    )
-                    description = text
-                    break
-                except SpatialDesignatorError:
-                    if attempt == len(layouts) - 1:
-                        raise
+            found = None
+            if planned is not None:
+                found = self._at_planned(item, designator, planned)
+            if found is not None:
+                placement, candidates, rejections = found
+                description = planned_designator or description
+            else:
+                placement, candidates, rejections, description = self._resolve_alone(
+                    item, designator, description
+                )
             resolution_s += time.perf_counter() - t
         except SpatialDesignatorError:
             if robot:  # put it back where it was picked from
@@ -224,6 +263,115 @@ class TableSetting:
             displacement_m=moved,
             stable=moved < STABLE_DISPLACEMENT_M,
         )
+
+    def _designator_text(self, item: TableItem) -> str:
+        """The item's put-down designator, with ``(reachable-by TYPE)`` when there is a robot.
+
+        Plates are checked reachable by their ``(context table-setting)`` anyway.
+        """
+        if self.world.robot is None or item.type == "plate":
+            return item.designator
+        designator = self.reasoner.location(item.designator)
+        return designator.with_properties(
+            ("reachable-by", robot_type(self.world))
+        ).description_text()
+
+    def _resolve_alone(
+        self, item: TableItem, designator: LocationDesignator, description: str
+    ) -> tuple[Placement, int, dict[str, int], str]:
+        """Resolve the object's own designator, then its alternatives (:meth:`_layouts`)."""
+        layouts = self._layouts(item, description)
+        for attempt, text in enumerate(layouts):
+            try:  # a plate whose slot clutter blocks: the slots shift along the edge
+                placement, candidates, rejections = self._resolve(
+                    designator if attempt == 0 else text
+                )
+                return placement, candidates, rejections, text
+            except SpatialDesignatorError:
+                if attempt == len(layouts) - 1:
+                    raise
+        raise AssertionError("unreachable: _layouts returns at least the designator")
+
+    def _at_planned(
+        self, item: TableItem, designator: LocationDesignator, planned: Placement
+    ) -> tuple[Placement, int, dict[str, int]] | None:
+        """The arranged placement if the robot can still put the object there, else None.
+
+        The arranged base and arm are kept when they are still collision-free (objects laid
+        after the arrangement was judged may be in the way); else a new base and arm are
+        searched for the same pose.
+        """
+        robot = self.world.robot
+        if robot is None or planned.base is None:
+            return planned, 0, {}
+        reasoning = self.reasoner.robot
+        if (
+            planned.arm is not None
+            and planned.joint_positions is not None
+            and reasoning.checker.still_free(
+                planned.base, planned.arm, planned.joint_positions, (item.name,)
+            )
+        ):
+            return planned, 1, {}
+        solution = reasoning.put_down_solution(designator, planned.pose_in_world)
+        if solution is None:
+            return None
+        moved = Placement(
+            planned.pose_in_world,
+            planned.support,
+            base=solution.base,
+            arm=solution.arm,
+            joint_positions=solution.joint_map(),
+        )
+        return moved, 1, {}
+
+    # --- one set -----------------------------------------------------------------------------
+
+    def _arrange_set(self, group: list[TableItem]) -> tuple[Arrangement, dict[str, str] | None]:
+        """The set's last arrangement tried, and the designators it succeeded with (or None).
+
+        Tried in turn until one succeeds: the designators as they are; with the plate's
+        shifted layouts (:meth:`_layouts`); for each, the other objects also with
+        ``(sampler random)``.
+        """
+        texts = {item.name: self._designator_text(item) for item in group}
+        plate = group[0]
+        plate_layouts = [texts[plate.name]]
+        if plate.type == "plate":
+            plate_layouts = self._layouts(plate, texts[plate.name])
+        variants: list[dict[str, str]] = []
+        for plate_text in plate_layouts:
+            for random_rest in (False, True):
+                chosen = dict(texts)
+                chosen[plate.name] = plate_text
+                if random_rest:
+                    rest = [i for i in group[1:] if "(sampler " not in chosen[i.name]]
+                    if not rest:
+                        continue
+                    for i in rest:
+                        chosen[i.name] = chosen[i.name][:-1] + " (sampler random))"
+                variants.append(chosen)
+        robot = self.reasoner.robot if self.world.robot is not None else None
+        for k, chosen in enumerate(variants):
+            # every attempt but the last gives up on an object after SET_UNREACHABLE_IN_A_ROW
+            # put-downs the robot cannot do (each costs a base search of ~0.1 s): the next
+            # attempt (random cells, another layout) is likelier to succeed than more cells
+            # beside the blocked ones
+            limit = None if robot is None else robot.max_unreachable_in_a_row
+            if robot is not None and limit is not None and k < len(variants) - 1:
+                robot.max_unreachable_in_a_row = min(limit, SET_UNREACHABLE_IN_A_ROW)
+            try:
+                arrangement = self.reasoner.arrange(
+                    chosen,
+                    max_candidates=SET_MAX_CANDIDATES,
+                    max_alternatives=SET_MAX_ALTERNATIVES,
+                )
+            finally:
+                if robot is not None and limit is not None:
+                    robot.max_unreachable_in_a_row = limit
+            if arrangement.success:
+                return arrangement, chosen
+        return arrangement, None
 
     def _layouts(self, item: TableItem, description: str) -> list[str]:
         """The designator, then the alternatives when clutter blocks it.
@@ -281,35 +429,92 @@ class TableSetting:
 
     def _run(self, report: TableSettingReport) -> None:
         report.failures.extend(self.prepare())
-        items = self.items
+        index = 0
         with StabilityChecker(self.world) as checker:
             placed: set[str] = set()
-            for index, item in enumerate(items, 1):
-                if item.plate is not None and item.plate not in placed:
-                    message = f"skipped: its plate {item.plate} was not placed"
-                    report.failures.append(
-                        Failure(item.name, item.type, item.designator, "placement", message)
-                    )
-                    self._progress(f"[{index:2}/{len(items)}] {item.name:8} {message}")
-                    continue
-                try:
-                    record = self.place(item, checker)
-                except SpatialDesignatorError as e:
-                    report.failures.append(
-                        Failure(item.name, item.type, item.designator, "placement", str(e))
-                    )
-                    self._progress(f"[{index:2}/{len(items)}] {item.name:8} FAILED: {e}")
-                    if self.config.stop_on_failure:
-                        break
-                    continue
-                report.placements.append(record)
-                placed.add(item.name)
-                x, y, z = record.placement.pose_in_world.position
-                self._progress(
-                    f"[{index:2}/{len(items)}] {item.name:8} at ({x:+.3f}, {y:+.3f}, {z:.3f}) "
-                    f"{record.candidates:3} candidates {record.ms:6.1f} ms"
-                    + ("" if record.stable else "  UNSTABLE")
-                )
+            for group in self._groups():
+                plan, texts = self._plan(group, report)
+                for item in group:
+                    index += 1
+                    if not self._lay(item, index, checker, placed, plan, texts, report):
+                        return
+
+    def _groups(self) -> list[list[TableItem]]:
+        """The items in sets, in order: each plate with the items that go with it."""
+        names = {i.name for i in self.items}
+        groups: dict[str, list[TableItem]] = {}
+        for item in self.items:
+            key = item.plate if item.plate in names else item.name
+            groups.setdefault(key, []).append(item)
+        return list(groups.values())
+
+    def _plan(
+        self, group: list[TableItem], report: TableSettingReport
+    ) -> tuple[Arrangement | None, dict[str, str] | None]:
+        """Arrange a set of several objects (see the module docstring); report it."""
+        group = [i for i in group if i.name in self.world.object_names]  # staged ones only
+        if len(group) < 2:
+            return None, None
+        start = time.perf_counter()
+        arrangement, texts = self._arrange_set(group)
+        seconds = time.perf_counter() - start
+        report.sets.append(
+            SetRecord(
+                objects=tuple(i.name for i in group),
+                arranged=texts is not None,
+                designators={} if texts is None else dict(texts),
+                candidates=arrangement.candidates,
+                backtracks=arrangement.backtracks,
+                ms=1000.0 * seconds,
+                failures=tuple(f"{f.object}: {f.message}" for f in arrangement.failures),
+            )
+        )
+        if texts is None:
+            self._progress(
+                f"      set of {group[0].name}: no joint arrangement "
+                f"({arrangement.reason}); laying it object by object"
+            )
+            return None, None
+        return arrangement, texts
+
+    def _lay(
+        self,
+        item: TableItem,
+        index: int,
+        checker: StabilityChecker,
+        placed: set[str],
+        plan: Arrangement | None,
+        texts: dict[str, str] | None,
+        report: TableSettingReport,
+    ) -> bool:
+        """Lay one item and record it; False when the run stops here (``stop_on_failure``)."""
+        total = len(self.items)
+        if item.plate is not None and item.plate not in placed:
+            message = f"skipped: its plate {item.plate} was not placed"
+            report.failures.append(
+                Failure(item.name, item.type, item.designator, "placement", message)
+            )
+            self._progress(f"[{index:2}/{total}] {item.name:8} {message}")
+            return True
+        planned = None if plan is None else plan.placements.get(item.name)
+        text = None if texts is None else texts.get(item.name)
+        try:
+            record = self.place(item, checker, planned, text)
+        except SpatialDesignatorError as e:
+            report.failures.append(
+                Failure(item.name, item.type, item.designator, "placement", str(e))
+            )
+            self._progress(f"[{index:2}/{total}] {item.name:8} FAILED: {e}")
+            return not self.config.stop_on_failure
+        report.placements.append(record)
+        placed.add(item.name)
+        x, y, z = record.placement.pose_in_world.position
+        self._progress(
+            f"[{index:2}/{total}] {item.name:8} at ({x:+.3f}, {y:+.3f}, {z:.3f}) "
+            f"{record.candidates:3} candidates {record.ms:6.1f} ms"
+            + ("" if record.stable else "  UNSTABLE")
+        )
+        return True
 
 
 def run_table_setting(

@@ -9,7 +9,7 @@ interrupt ever sees the world at a probe pose. World frame, metres.
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 
 import numpy as np
 import pybullet
@@ -122,15 +122,15 @@ class Contacts:
             cached = self._probes[object_type] = (shape_id, hull)
         return cached
 
-    @synchronized
-    def of_robot(
-        self,
-        base: BaseXYYaw | Pose | None = None,
-        joint_positions: Mapping[str, float] | None = None,
-        penetration_tolerance_m: float = DEFAULT_PENETRATION_TOLERANCE_M,
-        touch_distance_m: float = DEFAULT_TOUCH_DISTANCE_M,
-    ) -> ContactReport:
-        """What the robot and what it holds touch; see :meth:`World.robot_collisions`."""
+    @contextlib.contextmanager
+    def _robot_placed(
+        self, base: BaseXYYaw | Pose | None, joint_positions: Mapping[str, float] | None
+    ) -> Iterator[None]:
+        """Put the robot at ``base`` / ``joint_positions`` for the block, then back exactly.
+
+        Base, joints and held objects come back as they were, also on errors; Ctrl-C is
+        deferred until they are. The caller holds the world's lock.
+        """
         robot = self._robot.require()
         book = self._client.book
         saved_base, saved_joints = book.robot_base, dict(book.joints)
@@ -156,13 +156,56 @@ class Contacts:
                 self._robot.set_base(base)
             if joint_positions:
                 self._robot.set_joint_positions(joint_positions)
+            yield
+
+    def _robot_parts(self) -> list[tuple[int, int, str]]:
+        """(body, link, part name) of the robot's collision links and of what it holds."""
+        robot = self._robot.require()
+        book = self._client.book
+        held = [book.objects[n] for n in book.attachments]
+        parts = [(robot.body, i, robot.link_names[i + 1]) for i in robot.collision_links]
+        parts += [(r.body, i, r.name) for r in held for i in r.link_indices]
+        return parts
+
+    @synchronized
+    def of_robot(
+        self,
+        base: BaseXYYaw | Pose | None = None,
+        joint_positions: Mapping[str, float] | None = None,
+        penetration_tolerance_m: float = DEFAULT_PENETRATION_TOLERANCE_M,
+        touch_distance_m: float = DEFAULT_TOUCH_DISTANCE_M,
+    ) -> ContactReport:
+        """What the robot and what it holds touch; see :meth:`World.robot_collisions`."""
+        robot = self._robot.require()
+        with self._robot_placed(base, joint_positions):
             cid = self._client.fresh_broadphase()
             book = self._client.book
-            held = [book.objects[n] for n in book.attachments]
-            parts = [(robot.body, i, robot.link_names[i + 1]) for i in robot.collision_links]
-            parts += [(r.body, i, r.name) for r in held for i in r.link_indices]
-            skip = {r.body for r in held} | {robot.body}
+            skip = {book.objects[n].body for n in book.attachments} | {robot.body}
             out = collisions.parts_contacts(
-                cid, parts, book.bodies, skip, penetration_tolerance_m, touch_distance_m
+                cid,
+                self._robot_parts(),
+                book.bodies,
+                skip,
+                penetration_tolerance_m,
+                touch_distance_m,
             )
         return collisions.report(robot.name, out, penetration_tolerance_m, touch_distance_m)
+
+    @synchronized
+    def robot_boxes(
+        self,
+        base: BaseXYYaw | Pose | None = None,
+        joint_positions: Mapping[str, float] | None = None,
+    ) -> np.ndarray:
+        """The world-frame axis-aligned boxes of the robot's collision links and what it holds.
+
+        Shape ``(n, 2, 3)``: each part's min and max corner, m (pybullet's, which include its
+        collision margin), with the robot placed as :meth:`of_robot` places it.
+        """
+        with self._robot_placed(base, joint_positions):
+            cid = self._client.id
+            boxes = [
+                pybullet.getAABB(body, link, physicsClientId=cid)
+                for body, link, _ in self._robot_parts()
+            ]
+        return np.asarray(boxes, dtype=float).reshape(-1, 2, 3)

@@ -7,6 +7,12 @@ step: 90 for the PR2), and the robot has no business in a check of whether a pla
 counter. A :class:`StabilityChecker` keeps a second world with the same environments
 and the same household objects (those not held by the robot), brought up to date before each
 check, and runs :meth:`World.settle` there. The checked world is never touched.
+
+A check of some objects simulates only the objects that could touch them within the
+simulated time (:func:`interacting`): the checked ones, and every object whose bounding box
+comes within free-fall reach of theirs, transitively. On a table being set beside a counter of
+staged tableware that keeps each step at the few bodies around the new object instead of all
+32 (the 8-set table setting: measured in ``bench/table_setting.py``).
 """
 
 from __future__ import annotations
@@ -59,6 +65,34 @@ def simulate_displacements(
         end = pybullet.getBasePositionAndOrientation(body, physicsClientId=client)[0]
         moved[name] = float(np.linalg.norm(np.subtract(end, start[name])))
     return moved
+
+
+def interacting(
+    world: World, names: Sequence[str], duration_s: float, margin_m: float = 0.02
+) -> set[str]:
+    """The objects that can touch ``names`` within ``duration_s`` of gravity, and those.
+
+    Starting at rest under gravity alone, nothing moves farther than ``g t^2 / 2`` in ``t``:
+    an object whose bounding box is farther than that (plus ``margin_m``, m) from every box of
+    the set cannot reach it; the set grows by each object within that gap, until it is closed.
+    Held objects are never in it.
+    """
+    gap = 0.5 * 9.81 * duration_s**2 + margin_m
+    held = set(world.attachments)
+    boxes = {n: world.object(n).aabb_in_world for n in world.object_names if n not in held}
+    found = {n for n in names if n in boxes}
+    todo = list(found)
+    while todo:
+        box = boxes[todo.pop()]
+        lo = np.asarray(box.min_m) - gap
+        hi = np.asarray(box.max_m) + gap
+        for other, b in boxes.items():
+            if other in found:
+                continue
+            if np.all(np.asarray(b.min_m) <= hi) and np.all(np.asarray(b.max_m) >= lo):
+                found.add(other)
+                todo.append(other)
+    return found
 
 
 class Physics:
@@ -134,10 +168,8 @@ class StabilityChecker:
         """Release the mirror world."""
         self._mirror.close()
 
-    def _sync(self) -> None:
+    def _sync(self, wanted: set[str]) -> None:
         world, mirror = self._world, self._mirror
-        held = set(world.attachments)
-        wanted = {n for n in world.object_names if n not in held}
         for name in mirror.object_names:
             if name not in wanted or mirror.object_type(name) != world.object_type(name):
                 mirror.remove_object(name)
@@ -154,10 +186,31 @@ class StabilityChecker:
     ) -> dict[str, float]:
         """How far (m) each named object (default: all not held) moves in ``duration_s``.
 
+        Only the objects that can touch the named ones in that time take part
+        (:func:`interacting`): the same verdicts as simulating all, up to the solver's
+        round-off, which depends on the bodies simulated (well under a millimetre).
+
         Thread safety: holds the checked world's lock, then the mirror's, for the whole check.
+
+        Raises:
+            UnknownNameError: a name is not an object of the world.
+            InvalidInputError: a named object is held by the robot, or a bad duration.
         """
-        with self._world.lock, self._mirror.lock:
-            self._sync()
+        world = self._world
+        with world.lock, self._mirror.lock:
+            held = set(world.attachments)
+            if names is None:
+                wanted = {n for n in world.object_names if n not in held}
+            else:
+                names = list(names)
+                for name in names:
+                    world.object(name)  # UnknownNameError lists the objects
+                    if name in held:
+                        raise InvalidInputError(
+                            f"'{name}' is held by the robot: its stability is not defined"
+                        )
+                wanted = interacting(world, names, finite(duration_s, "duration_s"))
+            self._sync(wanted)
             return self._mirror.settle(names, duration_s)
 
     def is_stable(self, name: str, duration_s: float = 0.2) -> bool:

@@ -365,6 +365,20 @@ class World:
         tolerances = (penetration_tolerance_m, touch_distance_m)
         return self._contacts.of_robot(base, joint_positions, *tolerances)
 
+    def robot_boxes(
+        self,
+        base: BaseXYYaw | Pose | None = None,
+        joint_positions: Mapping[str, float] | None = None,
+    ) -> np.ndarray:
+        """Axis-aligned boxes ``(n, 2, 3)`` (min, max corner, m) of the robot's collision links.
+
+        Also of the objects it holds; world frame. ``base`` and ``joint_positions`` place the
+        robot as :meth:`robot_collisions` does (and put it back exactly). A cheap
+        necessary condition for contact: an object whose box meets none of them touches no
+        part of the robot so placed.
+        """
+        return self._contacts.robot_boxes(base, joint_positions)
+
     # --- state (state.py) ------------------------------------------------------------------
     def snapshot(self) -> WorldSnapshot:
         """Save the whole state (a few ms); :meth:`restore` it, again and again, while it lives."""
