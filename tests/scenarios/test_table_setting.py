@@ -11,6 +11,7 @@ from spatial_designators import describe
 from spatial_designators.cli import main
 from spatial_designators.outputs import MANIFEST_NAME
 from spatial_designators.scenarios.table_setting import (
+    SET_MAX_CANDIDATES,
     TableSetting,
     TableSettingConfig,
     cutlery_items,
@@ -172,7 +173,10 @@ def test_cli_writes_report_and_pictures(tmp_path, capsys):
     ]
     for a in data["arrangements"]:
         assert a["arranged"] is True and set(a["designators"]) == set(a["objects"])
-        assert a["candidates"] >= 4 and a["failures"] == []
+        assert a["failures"] == [] and a["attempts"] >= 1
+        # every object judged at least once, at most the search bound per attempt
+        assert 4 <= a["candidates"] <= a["attempts"] * SET_MAX_CANDIDATES
+    assert data["arrangement_s"] <= data["resolution_s"]
     names = {p.name for p in out.iterdir()}
     assert {"report.json", "table_top_view.png", "table_3d.png"} <= names
     assert len([n for n in names if n.startswith("costmap_")]) == 8

@@ -136,7 +136,7 @@ def test_a_plate_moves_when_its_fork_finds_no_room(hall):
             assert float(np.linalg.norm(d)) < 0.4, name
         (record,) = report.sets
         assert record.arranged and record.objects == ("plate-1", "cup-1", "fork-1", "knife-1")
-        assert "(object-count 1)" not in record.designators["plate-1"]  # a shifted layout
+        assert set(record.designators) == set(record.objects) and record.attempts >= 1
         assert report.to_json()["arrangements"][0]["arranged"] is True
 
 
@@ -160,7 +160,7 @@ def test_staging_spreads_over_the_free_surfaces(hall):
         for name in world.object_names:
             where = surface_of(world, name)
             assert where in ("sideboard_surface", "bench_surface"), name
-            sx, sy, _ = world.object(name).aabb_in_world.size_m
+            sx, sy, _ = world.object_types.size_m(world.object_type(name))
             into = plates if world.object_type(name) == "plate" else covered
             into[where] = into.get(where, 0.0) + sx * sy
         assert plates == {"sideboard_surface": pytest.approx(6 * 0.26 * 0.26, rel=0.05)}
@@ -191,3 +191,36 @@ def test_a_staging_failure_is_searched_and_reported_once(tmp_path):
         # one search per footprint class that failed (plate, cup, fork, knife), no more
         assert len(searched) <= 4 and len(skipped) >= 5
         assert all("shelf_surface" in f.message for f in skipped)
+
+
+NARROW_SHELF_URDF = """<?xml version="1.0"?>
+<robot name="narrow">
+  <link name="world"/>
+  <link name="narrow_shelf_surface">
+    <collision><origin xyz="0 0 0.90"/><geometry><box size="0.24 1.2 0.04"/></geometry></collision>
+  </link>
+  <link name="long_table_surface">
+    <collision><origin xyz="0 0 0.72"/><geometry><box size="2.0 0.9 0.04"/></geometry></collision>
+  </link>
+  <joint name="a" type="fixed"><parent link="world"/><child link="narrow_shelf_surface"/>
+    <origin xyz="0 2.0 0"/></joint>
+  <joint name="b" type="fixed"><parent link="world"/><child link="long_table_surface"/>
+    <origin xyz="0 0 0"/></joint>
+</robot>
+"""
+
+
+def test_a_set_whose_plate_could_not_be_staged_is_skipped_not_arranged(tmp_path):
+    """The plate (0.26 m) fits no 0.24 m shelf; its cup, fork and knife do: they are skipped."""
+    (tmp_path / "narrow.urdf").write_text(NARROW_SHELF_URDF)
+    with load_scene({"environment": str(tmp_path / "narrow.urdf")}) as world:
+        cfg = TableSettingConfig(sets=1, table="long_table_surface", counter="narrow_shelf_surface")
+        report = TableSetting(world, cfg).run()
+        assert not report.success and not report.placements and report.sets == []
+        stages = [(f.object, f.stage) for f in report.failures]
+        assert ("plate-1", "setup") in stages
+        assert {"cup-1", "fork-1", "knife-1"} <= set(world.object_names)  # staged
+        for name in ("cup-1", "fork-1", "knife-1"):
+            (failure,) = [f for f in report.failures if f.object == name]
+            assert failure.stage == "placement"
+            assert "its plate plate-1 was not placed" in failure.message

@@ -268,14 +268,21 @@ class ReachChecker:
         tens: a scene that gains objects away from the robot keeps its solutions.
 
         Raises:
-            InvalidInputError: ``joint_positions`` lacks one of the arm's joints.
+            InvalidInputError: ``joint_positions`` lacks one of the arm's joints (or the
+                torso's, for a robot whose spec lists torso heights).
         """
         names = self.kinematics.arm_joint_names(arm)
         missing = [n for n in names if n not in joint_positions]
         if missing:
             raise InvalidInputError(f"joint_positions lacks the {arm} arm's joints {missing}")
         joints = tuple(float(joint_positions[n]) for n in names)
-        torso = joint_positions.get(self.torso_joint) if self._torso_heights else None
+        torso = None
+        if self._torso_heights:  # solved at one of the spec's torso heights: that one
+            if self.torso_joint not in joint_positions:
+                raise InvalidInputError(
+                    f"joint_positions lacks the torso joint {self.torso_joint!r}"
+                )
+            torso = float(joint_positions[self.torso_joint])
         return self.base_is_free(base) and self.arm_is_free(
             base, arm, joints, allowed_objects, torso
         )

@@ -5,11 +5,15 @@ grasped at the near rim), then the other objects at random collision-free spots;
 every spot must be reachable (``(reachable-by TYPE)``, the world robot's type) and must leave
 every plate already laid reachable. Setup is not part of the scenario's timings.
 
-Two shortcuts keep a crowded setup (8 sets: 32 objects) cheap, both exact because setup only
-adds objects: a plate's grasp found once is kept while the new objects leave its base and arm
-collision-free (a 1 ms check instead of a base search of tens of ms per plate per object), and a
-place (a surface, or one half of it) where an object found no spot is not searched again for
-objects at least as large in both directions: the failure is searched and reported once.
+Staging spreads out: random spots may cover :data:`STAGING_FILL` of a surface while another
+one has room. Two shortcuts keep a crowded setup (8 sets: 32 objects) cheap. A plate's grasp
+found once is kept while every object laid after it leaves its base and arm collision-free
+(exact, since setup only adds objects: a box test, then a 1 ms check, instead of a base search of
+tens of ms per plate per object). A place (a surface, or one half of it) where a random search
+found no collision-free spot (the resolver's 200 rejections in a row) counts as full for
+objects at least as large in both directions and is not searched again, so such a failure is
+searched and reported once; a heuristic (random sampling proves nothing), made safe by the
+other places being tried and by the failure naming the place.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from ..designators import LocationDesignator
 from ..errors import DesignatorResolutionError
 from ..relations.footprint import placed_footprint
 from ..relations.support_check import ground_under, probe_points
+from .limits import lowered
 from .report import Failure
 
 if TYPE_CHECKING:
@@ -45,6 +50,15 @@ STAGING_BASE_CANDIDATES = 4
 """Base poses fully checked (IK) per staging spot's reachability, instead of the robot's 12."""
 
 
+def no_room(error: DesignatorResolutionError) -> bool:
+    """Whether a staging search failed for want of room: every candidate collided (or hung off).
+
+    Not when reachability or a waiting plate's grasp rejected spots (another object, or the
+    same one later, may still find room there).
+    """
+    return bool(error.rejections) and set(error.rejections) <= {"collision", "support"}
+
+
 def robot_type(world: World) -> str:
     """The world robot's type for ``(reachable-by TYPE)`` (``none`` without a robot)."""
     robot = world.robot
@@ -54,7 +68,9 @@ def robot_type(world: World) -> str:
 class Layout:
     """Lays objects out on surfaces of ``world`` with ``reasoner``'s designators.
 
-    Not thread-safe: one layout per thread (it changes the world and keeps caches of it).
+    Not thread-safe: one layout per thread. It changes the world, keeps caches of it, and
+    lowers the reasoner's robot plug-in's ``max_base_candidates`` while it lays objects out
+    (restored afterwards): the reasoner must not be used by other threads meanwhile.
     """
 
     def __init__(self, world: World, reasoner: SpatialReasoner) -> None:
@@ -90,12 +106,8 @@ class Layout:
         # a staging spot only needs some easy grasp: one that takes more base poses than
         # STAGING_BASE_CANDIDATES is skipped for another spot (a failing full search costs
         # ~100 ms; the robot's own put-down searches keep their limit)
-        limit = robot.max_base_candidates
-        robot.max_base_candidates = min(limit, STAGING_BASE_CANDIDATES)
-        try:
+        with lowered(robot, "max_base_candidates", STAGING_BASE_CANDIDATES):
             return self._lay_out(names_types, surface, counter, spill_over)
-        finally:
-            robot.max_base_candidates = limit
 
     def _lay_out(
         self,
@@ -140,6 +152,7 @@ class Layout:
                 tries.append(((other, ""), spilled))
             extent = self._extent(item_type)
             footprint = extent[0] * extent[1]
+            first = tries[0][1].description_text()
             # the surfaces with room in their budget first (in order), then the others
             tries.sort(key=lambda t: budgets.get(t[0][0], 0.0) < footprint)
             open_tries = [(place, t) for place, t in tries if not self._is_full(place, extent)]
@@ -150,10 +163,10 @@ class Layout:
                     budgets[place[0]] = budgets.get(place[0], 0.0) - footprint
                     break
                 except DesignatorResolutionError as e:
-                    self._full.setdefault(place, []).append(extent)
+                    if no_room(e):
+                        self._full.setdefault(place, []).append(extent)
                     error = str(e)
             else:
-                first = tries[0][1].description_text()
                 if error is None:
                     places = ", ".join(p[0] + (f" ({p[1]} half)" if p[1] else "") for p, _ in tries)
                     error = (
@@ -166,8 +179,9 @@ class Layout:
     def _budgets(self, surfaces: Sequence[str]) -> dict[str, float]:
         """Per staging surface, the footprint area it may still take at random, m^2.
 
-        :data:`STAGING_FILL` of its area, minus the bounding-box footprints of the objects
-        standing on it (the row of plates, clutter).
+        :data:`STAGING_FILL` of its area, minus the footprints (their types' rectangles, as
+        the objects laid are charged) of the objects standing on it (the row of plates,
+        clutter).
         """
         out = {}
         for name in surfaces:
@@ -178,8 +192,8 @@ class Layout:
                 x, y, _ = box.center_m
                 below = self.world.surface_below(x, y, box.min_m[2] + 0.01)
                 if below is not None and below.name == name:
-                    sx, sy, _ = box.size_m
-                    used += sx * sy
+                    a, b = self._extent(self.world.object_type(other))
+                    used += a * b
             out[name] = STAGING_FILL * surface.region.area_m2 - used
         return out
 
@@ -210,7 +224,7 @@ class Layout:
         for _ in range(LAY_OUT_TRIES):
             pose = self.reasoner.resolve(current).solutions[0].pose_in_world
             self.world.add_object(name, item_type, pose)
-            if not check_plates or item_type == "plate":
+            if not check_plates:
                 return
             plates = [
                 n
@@ -289,6 +303,7 @@ class Layout:
                 spots.append((cx + c * lx - s * ly, cy + s * lx + c * ly))
         ctx = self.reasoner.context
         shape = placed_footprint(ctx, ctx.placed(self.reasoner.location("((type plate))")))
+        laid: list[str] = []
         for name in names:
             while spots:
                 x, y = spots.pop(0)
@@ -301,7 +316,12 @@ class Layout:
                 deep = any(c.distance_m < -0.01 for c in report.environment)
                 if not report.collides("object") and not deep and self._reachable(name, pose):
                     self.world.add_object(name, "plate", pose)
-                    break
+                    if self.world.robot is None or all(
+                        self._still_reachable(p, name) for p in laid
+                    ):
+                        laid.append(name)
+                        break
+                    self.world.remove_object(name)  # it blocks an earlier plate's grasp
 
     def _reachable(self, name: str, pose: Pose) -> bool:
         """Whether the robot (if any) could put object ``name`` at ``pose`` (so pick it).

@@ -11,13 +11,17 @@
      "failures": [{"object", "type", "designator", "stage", "message"}],
      "arrangements": [{"objects": ["plate-1", "cup-1", ...], "arranged": bool,
                "designators": {"plate-1": "((on ...))", ...}, "candidates": int,
-               "backtracks": int, "ms": float, "failures": ["fork-1: ...", ...]}],
+               "backtracks": int, "ms": float, "failures": ["fork-1: ...", ...],
+               "attempts": int}], "arrangement_s": float,
      "interrupted": bool, "files": ["costmap_01_plate-1.png", ...]}
 
 ``arrangements`` has one entry per set of several objects: whether it was solved as an arrangement
 (``designators``: what each object was arranged with, e.g. the plate's shifted
 ``(object-count N)``), the search's candidates, backtracks and wall time, and when it was not,
-why (then it was laid object by object). ``resolution_s`` includes the arrangements' time.
+why (then it was laid object by object). ``resolution_s`` is all designator resolution: the
+objects' own (``placements[].resolution_ms``) and the arrangements' (``arrangement_s``). An
+arranged object's ``candidates`` count its pick and 1 for the arranged put-down checked again;
+the search's candidates are in its set's entry.
 
 ``success`` is true when every object of every set was placed and is stable (never for an
 interrupted run). ``interrupted`` is true when the run was stopped (Ctrl-C) before its end: the
@@ -113,13 +117,16 @@ class SetRecord:
     """One set's arrangement search (see :mod:`.table_setting`).
 
     Attributes:
-        objects: The set's objects, in the order they are laid.
-        arranged: Whether an arrangement was found (the set was laid at its poses).
+        objects: The set's staged objects, in the order they are laid.
+        arranged: Whether an arrangement was found (the set was then laid at its poses, as
+            long as each object could be put down at its own).
         designators: Per object, the designator it was arranged with (empty when not).
-        candidates: Candidates judged by the search (all attempts' last one).
-        backtracks: Alternatives tried after failures (the last attempt's).
-        ms: Wall time of every attempt, ms.
-        failures: When not arranged: the diagnosis, ``"object: message"`` each.
+        candidates: Candidates judged by the searches, all attempts together.
+        backtracks: Alternatives tried after failures, all attempts together.
+        ms: Wall time of all attempts, ms.
+        failures: When not arranged: the last attempt's diagnosis, ``"object: message"``.
+        attempts: Arrangement searches run (the designators as they are, then the plate's
+            shifted layouts and the others sampled at random).
     """
 
     objects: tuple[str, ...]
@@ -129,6 +136,7 @@ class SetRecord:
     backtracks: int
     ms: float
     failures: tuple[str, ...] = ()
+    attempts: int = 1
 
     def to_json(self) -> dict[str, Any]:
         """The ``arrangements[]`` entry of report.json."""
@@ -140,6 +148,7 @@ class SetRecord:
             "backtracks": self.backtracks,
             "ms": self.ms,
             "failures": list(self.failures),
+            "attempts": self.attempts,
         }
 
 
@@ -195,6 +204,7 @@ class TableSettingReport:
             "placements": [p.to_json() for p in self.placements],
             "failures": [f.to_json() for f in self.failures],
             "arrangements": [s.to_json() for s in self.sets],
+            "arrangement_s": sum(s.ms for s in self.sets) / 1000.0,
             "interrupted": self.interrupted,
             "files": list(self.files),
         }

@@ -28,9 +28,11 @@ A failure of one placement is recorded with the designator's diagnostics; the sc
 
 from __future__ import annotations
 
+import contextlib
 import re
 import time
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -47,6 +49,7 @@ from .items import cutlery_items as cutlery_items
 from .items import put_down_designator as put_down_designator
 from .items import set_items as set_items
 from .layout import Layout, robot_type
+from .limits import lowered
 from .report import Failure, PlacementRecord, SetRecord, TableSettingReport
 from .run_outputs import output_folder, picture_name, write_interrupted
 from .run_outputs import write_outputs as write_outputs
@@ -174,19 +177,16 @@ class TableSetting:
         # over the whole reach ring. The corner's cells are neighbours: when PICK_CORNER_TRIES
         # in a row fail there, the rest of it fails too (a cup beside the plate blocks the arm
         # from that side), so it is given up early instead of after the resolver's 200.
-        resolver = self.reasoner.resolver
-        limit = resolver.max_consecutive_rejections
-        resolver.max_consecutive_rejections = min(limit, PICK_CORNER_TRIES)
         try:
-            reach, candidates, rejections = self._resolve(
-                f"((to reach) (obj {found}) (sampler priority))"
-            )
+            with lowered(self.reasoner.resolver, "max_consecutive_rejections", PICK_CORNER_TRIES):
+                reach, candidates, rejections = self._resolve(
+                    f"((to reach) (obj {found}) (sampler priority))"
+                )
         except DesignatorResolutionError as e:
-            resolver.max_consecutive_rejections = limit
             reach, candidates, rejections = self._resolve(f"((to reach) (obj {found}))")
             candidates += e.candidates
-        finally:
-            resolver.max_consecutive_rejections = limit
+            for key, count in e.rejections.items():
+                rejections[key] = rejections.get(key, 0) + count
         seconds = time.perf_counter() - start
         if reach.base is None or reach.arm is None or reach.joint_positions is None:
             raise DesignatorResolutionError(
@@ -303,7 +303,7 @@ class TableSetting:
         """
         robot = self.world.robot
         if robot is None or planned.base is None:
-            return planned, 0, {}
+            return planned, 1, {}
         reasoning = self.reasoner.robot
         if (
             planned.arm is not None
@@ -327,12 +327,14 @@ class TableSetting:
 
     # --- one set -----------------------------------------------------------------------------
 
-    def _arrange_set(self, group: list[TableItem]) -> tuple[Arrangement, dict[str, str] | None]:
-        """The set's last arrangement tried, and the designators it succeeded with (or None).
+    def _arrange_set(self, group: list[TableItem]) -> SetPlan:
+        """Arrange a set: the attempts in turn until one succeeds (or none does).
 
-        Tried in turn until one succeeds: the designators as they are; with the plate's
-        shifted layouts (:meth:`_layouts`); for each, the other objects also with
-        ``(sampler random)``.
+        The designators as they are; then, for each of the plate's shifted layouts
+        (:meth:`_layouts`), the others also with ``(sampler random)``. Every attempt but the
+        last gives an object up after :data:`SET_UNREACHABLE_IN_A_ROW` put-downs the robot
+        cannot do (each costs a base search of ~0.1 s): the next attempt (random cells,
+        another layout) is likelier to succeed than more cells beside the blocked ones.
         """
         texts = {item.name: self._designator_text(item) for item in group}
         plate = group[0]
@@ -349,29 +351,39 @@ class TableSetting:
                     if not rest:
                         continue
                     for i in rest:
-                        chosen[i.name] = chosen[i.name][:-1] + " (sampler random))"
+                        chosen[i.name] = self._sampled_at_random(chosen[i.name])
                 variants.append(chosen)
+        plan = SetPlan()
         robot = self.reasoner.robot if self.world.robot is not None else None
         for k, chosen in enumerate(variants):
-            # every attempt but the last gives up on an object after SET_UNREACHABLE_IN_A_ROW
-            # put-downs the robot cannot do (each costs a base search of ~0.1 s): the next
-            # attempt (random cells, another layout) is likelier to succeed than more cells
-            # beside the blocked ones
-            limit = None if robot is None else robot.max_unreachable_in_a_row
-            if robot is not None and limit is not None and k < len(variants) - 1:
-                robot.max_unreachable_in_a_row = min(limit, SET_UNREACHABLE_IN_A_ROW)
+            limit: contextlib.AbstractContextManager[None] = contextlib.nullcontext()
+            if robot is not None and k < len(variants) - 1:
+                limit = lowered(robot, "max_unreachable_in_a_row", SET_UNREACHABLE_IN_A_ROW)
             try:
-                arrangement = self.reasoner.arrange(
-                    chosen,
-                    max_candidates=SET_MAX_CANDIDATES,
-                    max_alternatives=SET_MAX_ALTERNATIVES,
-                )
-            finally:
-                if robot is not None and limit is not None:
-                    robot.max_unreachable_in_a_row = limit
+                with limit:
+                    arrangement = self.reasoner.arrange(
+                        chosen,
+                        max_candidates=SET_MAX_CANDIDATES,
+                        max_alternatives=SET_MAX_ALTERNATIVES,
+                    )
+            except SpatialDesignatorError as e:  # e.g. a designator the world cannot ground
+                plan.attempts += 1
+                plan.failures = (str(e),)
+                return plan
+            plan.attempts += 1
+            plan.candidates += arrangement.candidates
+            plan.backtracks += arrangement.backtracks
             if arrangement.success:
-                return arrangement, chosen
-        return arrangement, None
+                plan.arrangement, plan.designators, plan.failures = arrangement, chosen, ()
+                return plan
+            plan.failures = tuple(f"{f.object}: {f.message}" for f in arrangement.failures)
+            plan.reason = arrangement.reason
+        return plan
+
+    def _sampled_at_random(self, text: str) -> str:
+        """The designator ``text`` with ``(sampler random)`` added."""
+        designator = self.reasoner.location(text)
+        return designator.with_properties(("sampler", "random")).description_text()
 
     def _layouts(self, item: TableItem, description: str) -> list[str]:
         """The designator, then the alternatives when clutter blocks it.
@@ -386,7 +398,7 @@ class TableSetting:
         found = re.search(r"\(object-count (\d+)\)", description)
         if item.type != "plate" and "(sampler " not in description:
             # cutlery or a cup crowded by clutter: the best cells first, then anywhere it holds
-            return [description, description[:-1] + " (sampler random))"]
+            return [description, self._sampled_at_random(description)]
         if found is None:
             return [description]
         n = int(found.group(1))
@@ -433,10 +445,10 @@ class TableSetting:
         with StabilityChecker(self.world) as checker:
             placed: set[str] = set()
             for group in self._groups():
-                plan, texts = self._plan(group, report)
+                plan = self._plan(group, report)
                 for item in group:
                     index += 1
-                    if not self._lay(item, index, checker, placed, plan, texts, report):
+                    if not self._lay(item, index, checker, placed, plan, report):
                         return
 
     def _groups(self) -> list[list[TableItem]]:
@@ -448,34 +460,37 @@ class TableSetting:
             groups.setdefault(key, []).append(item)
         return list(groups.values())
 
-    def _plan(
-        self, group: list[TableItem], report: TableSettingReport
-    ) -> tuple[Arrangement | None, dict[str, str] | None]:
-        """Arrange a set of several objects (see the module docstring); report it."""
-        group = [i for i in group if i.name in self.world.object_names]  # staged ones only
-        if len(group) < 2:
-            return None, None
+    def _plan(self, group: list[TableItem], report: TableSettingReport) -> SetPlan | None:
+        """Arrange a set of several staged objects (see the module docstring); report it.
+
+        None (laid object by object) when fewer than two of its objects were staged, or when
+        its plate was not: the others are then skipped.
+        """
+        staged = [i for i in group if i.name in self.world.object_names]
+        if len(staged) < 2 or staged[0] is not group[0]:
+            return None
         start = time.perf_counter()
-        arrangement, texts = self._arrange_set(group)
-        seconds = time.perf_counter() - start
+        plan = self._arrange_set(staged)
+        plan.seconds = time.perf_counter() - start
         report.sets.append(
             SetRecord(
-                objects=tuple(i.name for i in group),
-                arranged=texts is not None,
-                designators={} if texts is None else dict(texts),
-                candidates=arrangement.candidates,
-                backtracks=arrangement.backtracks,
-                ms=1000.0 * seconds,
-                failures=tuple(f"{f.object}: {f.message}" for f in arrangement.failures),
+                objects=tuple(i.name for i in staged),
+                arranged=plan.arrangement is not None,
+                designators=dict(plan.designators),
+                candidates=plan.candidates,
+                backtracks=plan.backtracks,
+                ms=1000.0 * plan.seconds,
+                failures=plan.failures,
+                attempts=plan.attempts,
             )
         )
-        if texts is None:
+        if plan.arrangement is None:
             self._progress(
                 f"      set of {group[0].name}: no joint arrangement "
-                f"({arrangement.reason}); laying it object by object"
+                f"({plan.reason or plan.failures[0]}); laying it object by object"
             )
-            return None, None
-        return arrangement, texts
+            return None
+        return plan
 
     def _lay(
         self,
@@ -483,11 +498,14 @@ class TableSetting:
         index: int,
         checker: StabilityChecker,
         placed: set[str],
-        plan: Arrangement | None,
-        texts: dict[str, str] | None,
+        plan: SetPlan | None,
         report: TableSettingReport,
     ) -> bool:
-        """Lay one item and record it; False when the run stops here (``stop_on_failure``)."""
+        """Lay one item and record it; False when the run stops here (``stop_on_failure``).
+
+        Once an object of the set did not end at its arranged pose, the arrangement no longer
+        holds for the others (they were arranged around it): they are resolved on their own.
+        """
         total = len(self.items)
         if item.plate is not None and item.plate not in placed:
             message = f"skipped: its plate {item.plate} was not placed"
@@ -496,16 +514,24 @@ class TableSetting:
             )
             self._progress(f"[{index:2}/{total}] {item.name:8} {message}")
             return True
-        planned = None if plan is None else plan.placements.get(item.name)
-        text = None if texts is None else texts.get(item.name)
+        planned = None
+        if plan is not None and plan.arrangement is not None:
+            planned = plan.arrangement.placements.get(item.name)
+        text = None if plan is None else plan.designators.get(item.name)
         try:
             record = self.place(item, checker, planned, text)
         except SpatialDesignatorError as e:
+            if plan is not None:
+                plan.arrangement = None
             report.failures.append(
                 Failure(item.name, item.type, item.designator, "placement", str(e))
             )
             self._progress(f"[{index:2}/{total}] {item.name:8} FAILED: {e}")
             return not self.config.stop_on_failure
+        if plan is not None and (
+            planned is None or record.placement.pose_in_world != planned.pose_in_world
+        ):
+            plan.arrangement = None
         report.placements.append(record)
         placed.add(item.name)
         x, y, z = record.placement.pose_in_world.position
@@ -515,6 +541,31 @@ class TableSetting:
             + ("" if record.stable else "  UNSTABLE")
         )
         return True
+
+
+@dataclass
+class SetPlan:
+    """A set's arrangement search: the arrangement (None: none found, or no longer valid).
+
+    Attributes:
+        arrangement: The successful arrangement, while the set's objects are laid at it.
+        designators: Per object, the designator of the successful attempt.
+        attempts: Arrangement searches run.
+        candidates: Candidates judged over all attempts.
+        backtracks: Backtracks over all attempts.
+        seconds: Wall time of all attempts, s.
+        failures: The last failed attempt's diagnosis (``"object: message"``).
+        reason: Why the last failed attempt failed.
+    """
+
+    arrangement: Arrangement | None = None
+    designators: dict[str, str] = field(default_factory=dict)
+    attempts: int = 0
+    candidates: int = 0
+    backtracks: int = 0
+    seconds: float = 0.0
+    failures: tuple[str, ...] = ()
+    reason: str | None = None
 
 
 def run_table_setting(

@@ -12,7 +12,10 @@ A check of some objects simulates only the objects that could touch them within 
 simulated time (:func:`interacting`): the checked ones, and every object whose bounding box
 comes within free-fall reach of theirs, transitively. On a table being set beside a counter of
 staged tableware that keeps each step at the few bodies around the new object instead of all
-32 (the 8-set table setting: measured in ``bench/table_setting.py``).
+32 (the 8-set table setting: measured in ``bench/table_setting.py``). It assumes the objects
+left out are at rest (they were checked, or laid, resting); when a simulated object moves
+farther than free fall allows (a push: contact impulses, tipping), the check is run again with
+every object.
 """
 
 from __future__ import annotations
@@ -67,17 +70,23 @@ def simulate_displacements(
     return moved
 
 
+def free_fall_m(duration_s: float) -> float:
+    """How far a body falls from rest in ``duration_s`` (g = 9.81 m/s^2), m."""
+    return 0.5 * 9.81 * duration_s**2
+
+
 def interacting(
     world: World, names: Sequence[str], duration_s: float, margin_m: float = 0.02
 ) -> set[str]:
     """The objects that can touch ``names`` within ``duration_s`` of gravity, and those.
 
-    Starting at rest under gravity alone, nothing moves farther than ``g t^2 / 2`` in ``t``:
-    an object whose bounding box is farther than that (plus ``margin_m``, m) from every box of
-    the set cannot reach it; the set grows by each object within that gap, until it is closed.
-    Held objects are never in it.
+    Starting at rest, an object falling freely moves ``g t^2 / 2`` in ``t``: an object at rest
+    whose bounding box is farther than that (plus ``margin_m``, m) from every box of the set is
+    not reached by it; the set grows by each object within that gap, until it is closed. Held
+    objects are never in it. Pushes (impulses, tipping) can move farther:
+    :meth:`StabilityChecker.displacements` detects them and simulates everything.
     """
-    gap = 0.5 * 9.81 * duration_s**2 + margin_m
+    gap = free_fall_m(duration_s) + margin_m
     held = set(world.attachments)
     boxes = {n: world.object(n).aabb_in_world for n in world.object_names if n not in held}
     found = {n for n in names if n in boxes}
@@ -187,8 +196,9 @@ class StabilityChecker:
         """How far (m) each named object (default: all not held) moves in ``duration_s``.
 
         Only the objects that can touch the named ones in that time take part
-        (:func:`interacting`): the same verdicts as simulating all, up to the solver's
-        round-off, which depends on the bodies simulated (well under a millimetre).
+        (:func:`interacting`; the others must be at rest); when one of them moves farther than
+        a free fall, everything is simulated instead. The same verdicts as simulating all, up
+        to the solver's round-off, which depends on the bodies simulated (well under a mm).
 
         Thread safety: holds the checked world's lock, then the mirror's, for the whole check.
 
@@ -209,7 +219,15 @@ class StabilityChecker:
                         raise InvalidInputError(
                             f"'{name}' is held by the robot: its stability is not defined"
                         )
-                wanted = interacting(world, names, finite(duration_s, "duration_s"))
+                duration = finite(duration_s, "duration_s")
+                wanted = interacting(world, names, duration)
+                everything = {n for n in world.object_names if n not in held}
+                if wanted != everything:
+                    self._sync(wanted)
+                    moved = self._mirror.settle(None, duration_s)
+                    if max(moved.values(), default=0.0) <= free_fall_m(duration) + 1e-3:
+                        return {n: moved[n] for n in names}
+                    wanted = everything  # something was pushed: simulate all
             self._sync(wanted)
             return self._mirror.settle(names, duration_s)
 
