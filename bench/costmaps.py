@@ -7,6 +7,13 @@ Every repetition builds a fresh LocationCostmap (the matrix cache never hides wo
 support box spans the room); the "window" figure restricts evaluation to a 2.45 m x 0.8 m
 counter through the support box's bounds. Costmaps share one Workspace, as a resolver would;
 the *_private_workspace figure shows the cost without one.
+
+Issue 16 (``targets_issue16``):
+
+* ``window_floor_ms``: a numpy floor on arrays of the window's shape, interleaved with the
+  builds: the product of four preallocated, filled float32 arrays into a preallocated output
+  (``np.multiply(..., out=)``), normalisation in place (divided by its sum) and argmax;
+* ``window_floor_ratio``: ``window_1cm_build_ms / window_floor_ms`` (goal <= 4).
 """
 
 from __future__ import annotations
@@ -178,6 +185,22 @@ def median_of_runs_ms(fn: Callable[[], np.ndarray], runs: int) -> tuple[float, n
     return 1000.0 * statistics.median(times), result
 
 
+def numpy_floor(shape: tuple[int, int], rng: np.random.Generator) -> Callable[[], int]:
+    """The least numpy work of a window build: four filled float32 arrays of ``shape`` (made
+    once), multiplied into a preallocated output, normalised in place, then the argmax."""
+    a, b, c, d = (rng.uniform(0.1, 1.0, shape).astype(np.float32) for _ in range(4))
+    out = np.empty(shape, dtype=np.float32)
+
+    def floor() -> int:
+        np.multiply(a, b, out=out)
+        np.multiply(out, c, out=out)
+        np.multiply(out, d, out=out)
+        np.divide(out, out.sum(), out=out)
+        return int(out.argmax())
+
+    return floor
+
+
 def main() -> None:
     work = Workspace()
     rooms = {cm: Grid.from_size(6.0, 6.0, cm / 100.0, (-3.0, -3.0)) for cm in (5, 2, 1)}
@@ -196,9 +219,13 @@ def main() -> None:
         lambda: build(room1, functions(False, math.radians(30)), work),
         100,
     )
-    out: dict[str, object] = dict(interleaved_medians_ms(cases))
     probe = build(room1, functions(False), work)
-    out["window_1cm_shape"] = list(probe.window.shape)
+    window_shape = tuple(probe.window.shape)
+    cases["window_floor_ms"] = (numpy_floor(window_shape, np.random.default_rng(1)), 150)
+    out: dict[str, object] = dict(interleaved_medians_ms(cases))
+    out["window_1cm_shape"] = list(window_shape)
+    window_ms = float(out["window_1cm_build_ms"])  # type: ignore[arg-type]
+    out["window_floor_ratio"] = window_ms / float(out["window_floor_ms"])  # type: ignore[arg-type]
 
     rng = np.random.default_rng(0)
 
@@ -237,6 +264,7 @@ def main() -> None:
         "priority_first_sample_1cm_ms": 1.0,
         "naive_ratio": 100.0,
     }
+    out["targets_issue16"] = {"window_floor_ratio": 4.0}
     out["notes"] = (
         "medians of fresh costmaps (function objects included) sharing one Workspace; "
         "*_samples_* time poses (sampler table + Pose objects, matrix already built), "

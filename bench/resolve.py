@@ -14,6 +14,18 @@ or raster cached by an earlier call), with ``*_cold_ratio`` to ``plate_cold_ms``
 ``facing_ms``, ``on_object_ms``, ``in_ms``) resolve on the island with two plates, a tray and a
 PR2, each with its ratio to ``plate_ms``; ``relations_plate_ms`` is the plate designator in that
 scene.
+
+Issue 16 (``targets_issue16``): ``(on kitchen_island_surface) (for plate-K)`` with 3, 10 and 30
+clutter objects (cups, bottles, cereal boxes at random free spots on the island) beside a uniform
+bounding-box rejection sampler written here (pybullet-planning's ``sample_placement`` idiom: the
+same ``resting_pose`` and ``probe_contacts`` test), per clutter count N:
+
+* ``on_ms_cN``: the library's median time per valid placement (a fresh designator, first solution);
+* ``uniform_ms_cN``: the uniform sampler's median time per valid placement;
+* ``uniform_tries_cN``: the uniform sampler's mean draws per valid placement;
+* ``on_vs_uniform_ratio_cN``: ``on_ms_cN / uniform_ms_cN`` (goal <= 1.0);
+* ``on_chain_ms_cN``: median time per solution of ``(sampler random)`` asked for 20 at once;
+* ``on_chain_vs_uniform_ratio_cN``: ``on_chain_ms_cN / uniform_ms_cN`` (for information).
 """
 
 from __future__ import annotations
@@ -23,6 +35,8 @@ import math
 import statistics
 import time
 from pathlib import Path
+
+import numpy as np
 
 from spatial_designators import SpatialReasoner
 from spatial_designators.outputs import native_output_to_stderr
@@ -78,6 +92,13 @@ FURNITURE = {
 ISLAND_RELATION = "((left-of cup-1) (near cup-1) (for mug-1))"
 REPEATS = 60
 WARMUP = 5
+#: Issue 16: clutter counts on the island, the clutter types (in turn), the chain's length.
+CLUTTER_COUNTS = (3, 10, 30)
+CLUTTER_TYPES = ("cup", "bottle", "cereal")
+CHAIN_SOLUTIONS = 20
+CHAIN_REPEATS = 10
+#: Uniform sampler: environment contacts deeper than this reject a draw, m (negative).
+DEEP_OVERLAP_M = -0.01
 
 
 def median_ms(fn, repeats: int = REPEATS) -> float:
@@ -100,6 +121,81 @@ def cold_median_ms(world, description: str, repeats: int = 15) -> float:
         reasoner.resolve(description)
         times.append(time.perf_counter() - start)
     return 1000.0 * statistics.median(times)
+
+
+def uniform_placement(world, surface, object_type: str, rng: np.random.Generator):
+    """A uniform bounding-box rejection sampler (pybullet-planning's ``sample_placement``).
+
+    The object's centre is drawn uniformly in the surface rectangle shrunk by the object's half
+    size, its yaw uniformly; a draw is accepted when the object's hull at its resting pose
+    penetrates no object and overlaps the environment by at most ``-DEEP_OVERLAP_M``. Returns
+    the pose and the number of draws.
+    """
+    sx, sy = surface.size_xy_m
+    cx, cy = surface.center_xy_in_world
+    c, s = math.cos(surface.yaw_rad), math.sin(surface.yaw_rad)
+    half = 0.5 * max(world.object_types.size_m(object_type)[:2])
+    hx, hy = max(0.5 * sx - half, 0.0), max(0.5 * sy - half, 0.0)
+    tries = 0
+    while True:
+        tries += 1
+        u, v = rng.uniform(-hx, hx), rng.uniform(-hy, hy)
+        yaw = rng.uniform(-math.pi, math.pi)
+        pose = world.resting_pose(object_type, cx + c * u - s * v, cy + s * u + c * v, yaw, surface)
+        report = world.probe_contacts(object_type, pose)
+        if report.collides("object"):
+            continue
+        if any(contact.distance_m < DEEP_OVERLAP_M for contact in report.environment):
+            continue
+        return pose, tries
+
+
+def clutter_figures(count: int) -> dict[str, float]:
+    """Issue 16: the library's ``(on S) (for plate-K)`` against the uniform sampler, with
+    ``count`` clutter objects on the island; the two interleaved, a fresh plate name each time."""
+    with load_scene({"environment": "kitchen"}, visual_shapes=False) as world:
+        placer = SpatialReasoner(world, seed=0)
+        for i in range(count):
+            kind = CLUTTER_TYPES[i % len(CLUTTER_TYPES)]
+            name = f"{kind}-{i + 1}"
+            result = placer.resolve(f"((on {ISLAND}) (for {name}) (sampler random))")
+            world.add_object(name, kind, result.solutions[0].pose_in_world)
+        reasoner = SpatialReasoner(world, seed=0)
+        surface = world.surface(ISLAND)
+        rng = np.random.default_rng(count)
+        plate = iter(range(1, 10**6))
+        for _ in range(WARMUP):
+            reasoner.resolve(f"((on {ISLAND}) (for plate-{next(plate)}))")
+            uniform_placement(world, surface, "plate", rng)
+        on_s, uniform_s, tries = [], [], []
+        for _ in range(REPEATS):
+            description = f"((on {ISLAND}) (for plate-{next(plate)}))"
+            start = time.perf_counter()
+            result = reasoner.resolve(description)
+            on_s.append(time.perf_counter() - start)
+            if not result.solutions:
+                raise SystemExit(f"{description}: no solution")
+            start = time.perf_counter()
+            _, n = uniform_placement(world, surface, "plate", rng)
+            uniform_s.append(time.perf_counter() - start)
+            tries.append(n)
+        chain_s = []
+        for _ in range(CHAIN_REPEATS):
+            description = f"((on {ISLAND}) (for plate-{next(plate)}) (sampler random))"
+            start = time.perf_counter()
+            result = reasoner.resolve(description, n=CHAIN_SOLUTIONS)
+            chain_s.append((time.perf_counter() - start) / len(result.solutions))
+    on_ms = 1000.0 * statistics.median(on_s)
+    uniform_ms = 1000.0 * statistics.median(uniform_s)
+    chain_ms = 1000.0 * statistics.median(chain_s)
+    return {
+        f"on_ms_c{count}": round(on_ms, 4),
+        f"uniform_ms_c{count}": round(uniform_ms, 4),
+        f"uniform_tries_c{count}": round(statistics.mean(tries), 3),
+        f"on_vs_uniform_ratio_c{count}": round(on_ms / uniform_ms, 3),
+        f"on_chain_ms_c{count}": round(chain_ms, 4),
+        f"on_chain_vs_uniform_ratio_c{count}": round(chain_ms / uniform_ms, 3),
+    }
 
 
 def main() -> None:
@@ -177,6 +273,9 @@ def main() -> None:
         "shelf_level": 1.5,
         "shelf_relation": 1.5,
     }
+    for count in CLUTTER_COUNTS:
+        out.update(clutter_figures(count))
+    out["targets_issue16"] = {f"on_vs_uniform_ratio_c{n}": 1.0 for n in CLUTTER_COUNTS}
     out["resolution_m"] = reasoner.knowledge.settings.costmap_resolution_m
     world.close()
     print(json.dumps(out))

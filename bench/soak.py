@@ -17,7 +17,11 @@ Prints one JSON object:
   end, s (target < 5);
 * ``time_limit_overrun_s``: how far past ``max_seconds = 0.2`` an endless search runs, s
   (target < 1);
-* ``resolutions``, ``worlds``, ``seconds``.
+* ``resolutions``, ``worlds``, ``seconds``;
+* ``plate_ms`` (issue 16): median resolution of ``bench/resolve.py``'s ``plate`` designator (a
+  4-seat table setting on the island beside a plate-1), after a warm-up, ms;
+* ``worst_unsatisfiable_over_plate_ratio`` (issue 16): ``worst_unsatisfiable_s`` over
+  ``plate_ms``, both of this run (reported, no target).
 
 The tests (``tests/robustness/test_unsatisfiable.py``) assert the bounded work of the same
 cases (candidates, validator verdicts, base poses, IK calls), never these seconds.
@@ -31,6 +35,7 @@ import argparse
 import gc
 import itertools
 import json
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -83,6 +88,12 @@ UNSATISFIABLE = {
         f"({ON} (context table-setting) (object-count 4) (for plate-2) (far-from cup-1)"
         " (near cup-1))"
     ),
+}
+#: Issue 16: bench/resolve.py's ``plate`` designator and scene.
+PLATE = f"({ON} (context table-setting) (object-count 4) (for plate-2))"
+PLATE_SCENE = {
+    "environment": "kitchen",
+    "objects": [{"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]}],
 }
 FINITE_CHAIN = f"({ON} (context table-setting) (object-count 1) (for plate-9))"
 # With the PR2 and a 6 x 6 m slab at knee height: the robot fits nowhere, every
@@ -236,6 +247,20 @@ def _time_failures(scene: dict, cases: dict[str, str]) -> dict[str, float]:
     return out
 
 
+def plate_ms(repeats: int = 60, warmup: int = 5) -> float:
+    """Median ms of ``PLATE`` on one reasoner after ``warmup`` resolutions (as resolve.py)."""
+    with load_scene(PLATE_SCENE) as world:
+        reasoner = SpatialReasoner(world, seed=0)
+        for _ in range(warmup):
+            reasoner.resolve(PLATE)
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            reasoner.resolve(PLATE)
+            times.append(time.perf_counter() - start)
+        return 1000.0 * statistics.median(times)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--resolutions", type=int, default=10_000)
@@ -245,6 +270,7 @@ def main() -> None:
     start = time.perf_counter()
     times, overrun = unsatisfiable()
     chain_s = finite_chain()
+    plate = plate_ms()
     growth, failures = soak_resolutions(args.resolutions, args.warmup)
     leaked = soak_worlds(args.worlds)
     out = {
@@ -257,6 +283,8 @@ def main() -> None:
         "resolutions": args.resolutions,
         "failed_resolutions": failures,
         "worlds": args.worlds,
+        "plate_ms": round(plate, 3),
+        "worst_unsatisfiable_over_plate_ratio": round(1000.0 * max(times.values()) / plate, 1),
         "seconds": round(time.perf_counter() - start, 1),
         "targets": {
             "memory_growth_mb": 50.0,

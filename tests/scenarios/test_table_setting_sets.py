@@ -224,3 +224,82 @@ def test_a_set_whose_plate_could_not_be_staged_is_skipped_not_arranged(tmp_path)
             (failure,) = [f for f in report.failures if f.object == name]
             assert failure.stage == "placement"
             assert "its plate plate-1 was not placed" in failure.message
+
+
+DINING_URDF = """<?xml version="1.0"?>
+<robot name="dining">
+  <link name="world"/>
+  <link name="round_table_surface">
+    <collision><geometry><cylinder radius="0.55" length="0.03"/></geometry></collision>
+  </link>
+  <link name="l_counter_surface">
+    <collision><origin xyz="1.0 0.3 0.45"/>
+      <geometry><box size="2.0 0.6 0.9"/></geometry></collision>
+    <collision><origin xyz="0.3 1.3 0.45"/>
+      <geometry><box size="0.6 1.4 0.9"/></geometry></collision>
+  </link>
+  <link name="buffet_surface">
+    <collision><origin xyz="0 0 0.85"/><geometry><box size="0.5 2.0 0.04"/></geometry></collision>
+  </link>
+  <joint name="a" type="fixed"><parent link="world"/><child link="round_table_surface"/>
+    <origin xyz="-1.5 -1.0 0.705"/></joint>
+  <joint name="b" type="fixed"><parent link="world"/><child link="l_counter_surface"/>
+    <origin xyz="0 0 0"/></joint>
+  <joint name="c" type="fixed"><parent link="world"/><child link="buffet_surface"/>
+    <origin xyz="-3.5 1.0 0"/></joint>
+</robot>
+"""
+ROUND_CENTRE = np.array([-1.5, -1.0])
+ROUND_RADIUS = 0.55
+#: The L: two rectangles (xmin, ymin, xmax, ymax) whose union is the counter's top at 0.9 m.
+L_PARTS = ((0.0, 0.0, 2.0, 0.6), (0.0, 0.6, 0.6, 2.0))
+
+
+@pytest.fixture
+def dining(tmp_path):
+    path = tmp_path / "dining.urdf"
+    path.write_text(DINING_URDF)
+    return {"environment": str(path)}
+
+
+@pytest.mark.parametrize("clutter", [0, 1])
+def test_sets_are_arranged_on_a_round_table(dining, clutter):
+    with load_scene(dining) as world:
+        cfg = TableSettingConfig(
+            sets=4, seed=2, clutter=clutter, table="round_table_surface", counter="buffet_surface"
+        )
+        report = TableSetting(world, cfg).run()
+        assert report.success, report.summary()
+        assert len(report.sets) == 4 and all(s.arranged for s in report.sets)
+        for record in report.placements:
+            obj = world.object(record.object)
+            assert obj.aabb_in_world.min_m[2] == pytest.approx(0.72, abs=2e-3), record.object
+            for x, y, _ in obj.box_in_world.corners():
+                assert np.hypot(*(np.array([x, y]) - ROUND_CENTRE)) <= ROUND_RADIUS + 1e-6
+            assert not world.contacts(record.object).collides("object"), record.object
+        for k in range(1, 5):
+            plate = np.array(world.object_pose(f"plate-{k}").position[:2])
+            inward = (ROUND_CENTRE - plate) / np.linalg.norm(ROUND_CENTRE - plate)
+            left = np.array([-inward[1], inward[0]])  # of a diner at the rim facing the centre
+            for name, side in ((f"fork-{k}", 1.0), (f"knife-{k}", -1.0)):
+                d = np.array(world.object_pose(name).position[:2]) - plate
+                assert side * float(d @ left) > 0.5 * float(np.linalg.norm(d)), name
+
+
+def test_sets_are_arranged_on_an_l_shaped_counter(dining):
+    with load_scene(dining) as world:
+        cfg = TableSettingConfig(
+            sets=3, seed=2, clutter=1, table="l_counter_surface", counter="buffet_surface"
+        )
+        report = TableSetting(world, cfg).run()
+        assert report.success, report.summary()
+        assert len(report.sets) == 3 and all(s.arranged for s in report.sets)
+        for record in report.placements:
+            obj = world.object(record.object)
+            assert obj.aabb_in_world.min_m[2] == pytest.approx(0.9, abs=2e-3), record.object
+            for x, y, _ in obj.box_in_world.corners():
+                assert any(
+                    a - 1e-6 <= x <= c + 1e-6 and b - 1e-6 <= y <= d + 1e-6
+                    for a, b, c, d in L_PARTS
+                ), record.object
+            assert not world.contacts(record.object).collides("object"), record.object

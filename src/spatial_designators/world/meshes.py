@@ -82,3 +82,66 @@ def mesh_triangles(
         raise
     except Exception as e:  # trimesh raises many types for bad files
         raise ModelLoadError(f"cannot read mesh '{mesh_path}': {e}") from e
+
+
+#: Largest STL file read without trimesh, bytes (a robot base link is well under 1 MB).
+MAX_STL_BYTES = 64 * 1024 * 1024
+
+
+def mesh_extreme_points(
+    path: str | os.PathLike[str], scale: Sequence[float] = (1.0, 1.0, 1.0)
+) -> np.ndarray:
+    """Points with the same extremes in every direction as a mesh's hull, scaled: ``(N, 3)``, m.
+
+    For bounding boxes and footprints (the support function of a point set is its hull's).
+    An STL file is read with numpy: importing trimesh (and scipy through it) takes 0.5-1.0 s,
+    a third of the main command's wall time, only to bound the PR2's base (``base_L.stl``);
+    other formats go through :func:`mesh_hull_points`.
+
+    Raises:
+        ModelLoadError: as :func:`mesh_hull_points`.
+    """
+    mesh_path = Path(path)
+    if mesh_path.suffix.lower() != ".stl":
+        return mesh_hull_points(mesh_path, scale)
+    if not mesh_path.is_file():
+        raise ModelLoadError(f"mesh file '{mesh_path}' does not exist")
+    try:
+        size = mesh_path.stat().st_size
+        if size > MAX_STL_BYTES:
+            return mesh_hull_points(mesh_path, scale)
+        data = mesh_path.read_bytes()
+        vertices = _stl_vertices(data) * np.asarray(scale, dtype=float)
+        if len(vertices) < 4:
+            raise ValueError(f"only {len(vertices)} vertices")
+        if not np.all(np.isfinite(vertices)):
+            raise ValueError("a vertex coordinate is not finite")
+        if np.abs(vertices).max() > MAX_MODEL_LENGTH_M:
+            raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
+        return read_only(np.unique(vertices, axis=0))
+    except ModelLoadError:
+        raise
+    except (ValueError, OSError, UnicodeDecodeError) as e:
+        raise ModelLoadError(f"cannot read mesh '{mesh_path}': {e}") from e
+
+
+def _stl_vertices(data: bytes) -> np.ndarray:
+    """The triangle corners of a binary or ASCII STL file, ``(3 T, 3)`` (file units).
+
+    Binary: an 80-byte header, a little-endian uint32 triangle count, then 50 bytes per
+    triangle (normal, three corners as float32, a 2-byte attribute); its size gives it away.
+    ASCII: ``vertex x y z`` lines.
+    """
+    if len(data) >= 84:
+        count = int.from_bytes(data[80:84], "little")
+        if len(data) == 84 + 50 * count:
+            record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
+            triangles = np.frombuffer(data, dtype=record, count=count, offset=84)
+            return triangles["corners"].reshape(-1, 3).astype(np.float64)
+    text = data.decode("ascii")
+    if not text.lstrip().startswith("solid"):
+        raise ValueError("neither a binary STL nor an ASCII one ('solid ...')")
+    rows = [line.split()[1:4] for line in text.splitlines() if line.strip().startswith("vertex")]
+    if any(len(r) != 3 for r in rows):
+        raise ValueError("an ASCII STL 'vertex' line without three coordinates")
+    return np.asarray(rows, dtype=np.float64).reshape(-1, 3)

@@ -214,7 +214,9 @@ def base_footprint_xy(model: UrdfModel) -> tuple[float, float, float, float]:
         return (0.0, 0.0, 0.0, 0.0)
     xy = np.concatenate(
         [
-            transform_points(link.pose_in_root @ g.origin_in_link, geometry_points(g))[:, :2]
+            transform_points(link.pose_in_root @ g.origin_in_link, geometry_points(g, hull=False))[
+                :, :2
+            ]
             for link in links
             for g in link.collisions
         ]

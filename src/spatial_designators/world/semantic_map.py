@@ -158,8 +158,11 @@ class EnvironmentLink:
     collisions: tuple[Geometry, ...]
 
 
-def geometry_points(geometry: Geometry) -> np.ndarray:
+def geometry_points(geometry: Geometry, *, hull: bool = True) -> np.ndarray:
     """Points bounding a collision geometry in its own (collision origin) frame, ``(N, 3)``.
+
+    ``hull=False``: for extents only, a mesh may give all its vertices (the same extremes in
+    every direction; an STL file is then read without trimesh: :func:`.meshes.mesh_extreme_points`).
 
     Raises:
         ModelLoadError: a mesh file cannot be read.
@@ -170,10 +173,12 @@ def geometry_points(geometry: Geometry) -> np.ndarray:
         return cylinder_points(0.5 * geometry.size_m[0], geometry.size_m[2])
     if geometry.kind == "sphere":
         return sphere_points(0.5 * geometry.size_m[0])
-    from .meshes import mesh_hull_points  # trimesh only when a mesh is used
+    from .meshes import mesh_extreme_points, mesh_hull_points  # trimesh only when needed
 
     if geometry.mesh_path is None:
         raise ModelLoadError("mesh geometry without a file")
+    if not hull:
+        return mesh_extreme_points(geometry.mesh_path, geometry.size_m)
     return mesh_hull_points(geometry.mesh_path, geometry.size_m)
 
 
@@ -338,7 +343,7 @@ class SemanticMap:
                 raise UnknownNameError(f"link of {self.name}", link_name, self.links)
             boxes = []
             for g in link.collisions:
-                local = Aabb.of_points(geometry_points(g))
+                local = Aabb.of_points(geometry_points(g, hull=False))
                 half = vector3(0.5 * s for s in local.size_m)
                 box_in_geometry = OrientedBox(Pose(local.center_m), half)
                 boxes.append(box_in_geometry.transformed(link.pose_in_world @ g.origin_in_link))
