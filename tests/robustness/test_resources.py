@@ -89,8 +89,15 @@ def test_failed_scene_loads_release_their_clients():
     assert connected_clients() == before
 
 
-def test_closing_removes_the_temporary_urdf_copies(tmp_path):
-    """A URDF with mesh paths is loaded from a resolved copy; closing deletes the copy."""
+def test_closing_removes_the_temporary_urdf_copies(tmp_path, monkeypatch):
+    """A URDF with mesh paths is loaded from a resolved copy; closing deletes the copy.
+
+    The copies go to a private temporary folder: other processes on the machine (a second CI
+    run, a benchmark) make their own in the shared one at any time.
+    """
+    private = tmp_path / "tmp"
+    private.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(private))
     mesh = tmp_path / "top.obj"
     mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
     urdf = tmp_path / "env.urdf"
@@ -100,12 +107,13 @@ def test_closing_removes_the_temporary_urdf_copies(tmp_path):
     )
     prefix = "spatial_designators-"
     tmp = Path(tempfile.gettempdir())
-    before = {p for p in tmp.iterdir() if p.name.startswith(prefix)}
+    assert tmp == private
     for _ in range(5):
         world = load_scene({"environment": str(urdf), "packages": {"kit": str(tmp_path)}})
         assert "a_surface" in world.surfaces
+        assert [p.name.startswith(prefix) for p in tmp.iterdir()] == [True]  # the copy
         world.close()
-    assert {p for p in tmp.iterdir() if p.name.startswith(prefix)} == before
+    assert list(tmp.iterdir()) == []
 
 
 def test_snapshots_are_released():

@@ -30,6 +30,7 @@ from .arm_chain import ArmChain, ArmSpec, read_only_array
 from .arm_reach import ArmReach
 
 if TYPE_CHECKING:
+    from .reach_map import ReachMap
     from .specs import RobotSpec
 
 Arm: TypeAlias = str
@@ -111,6 +112,7 @@ class RobotKinematics:
             for a in spec.arms
         }
         self._reach = {arm: ArmReach.from_chain(c) for arm, c in self._chains.items()}
+        self._reach_maps: dict[str, ReachMap] = {}
         self._torso_q: int = model.joints[model.getJointId(spec.torso_joint)].idx_q
         self._head_q = [model.joints[model.getJointId(n)].idx_q for n in head_joints]
         lower, upper = model.lowerPositionLimit, model.upperPositionLimit
@@ -173,6 +175,19 @@ class RobotKinematics:
     def reach(self, arm: Arm) -> ArmReach:
         """Return the geometric reach bounds of ``arm``, measured from the model."""
         return self._reach[self.check_arm(arm)]
+
+    def reach_map(self, arm: Arm) -> ReachMap:
+        """The arm's reachability map (:mod:`.reach_map`): from memory, the disk cache, or built.
+
+        Thread safety: building twice in two threads gives equal maps; either is kept.
+        """
+        name = self.check_arm(arm)
+        cached = self._reach_maps.get(name)
+        if cached is None:
+            from .reach_map import load_or_build
+
+            cached = self._reach_maps[name] = load_or_build(self._chains[name], self._reach[name])
+        return cached
 
     def chain(self, arm: Arm) -> ArmChain:
         """Return the reduced torso + arm model of ``arm`` (for solvers; owns its data)."""

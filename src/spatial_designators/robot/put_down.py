@@ -50,6 +50,11 @@ class PutDownCheck:
             pose_in_world,
             robot.arms(designator),
         )
+        # the reachability map first: a wrist height no arm reaches fails before any base
+        # pose is drawn (the base moves in the floor plane: any one evaluates the target)
+        some_base = Pose.from_xyz_yaw(pose_in_world.x - 1.0, pose_in_world.y, 0.0, 0.0)
+        if not robot.checker.height_possible(target_fn, arms, some_base):
+            return None
         return search_base(
             robot.checker,
             robot.base_costmap(ring),
@@ -109,10 +114,10 @@ def search_base(
     arms = tuple(arms)
     allowed = tuple(allowed_objects)
     try:
-        poses = costmap.poses(RandomSampler(), rng)
         costmap.window_matrix  # noqa: B018 - a vanished product means no base pose at all
     except InvalidDistributionError:
         return None
+    poses = costmap.poses(RandomSampler(), rng)
     checked = 0
     for drawn, pose in enumerate(poses):
         if drawn >= max_samples or checked >= max_candidates:

@@ -210,6 +210,37 @@ class ReachChecker:
             why = reach.rejection(tuple(point), torso_height_m, is_wrist=False, margin_m=1e-3)
         return why is None
 
+    def height_possible(
+        self, target_fn: TargetFunction, arms: Iterable[str], base_in_world: Pose
+    ) -> bool:
+        """Whether some arm's reachability map admits the target's wrist height.
+
+        The wrist height of a target does not depend on the base pose (the base moves in the
+        floor plane and turns about the vertical; grasps only turn about it too), so False
+        means no base pose can reach the target: the put-down search can stop before drawing
+        any base. ``base_in_world`` is any base pose, to evaluate ``target_fn``. Every torso
+        height tried (:meth:`torso_heights_m`) counts.
+        """
+        heights = self.torso_heights_m()
+        for arm in arms:
+            target = target_fn(arm, base_in_world)
+            if target is None:
+                continue
+            reach_map = self.kinematics.reach_map(arm)
+            reach = self.kinematics.reach(arm)
+            if target.pose_in_world is not None:
+                wrist_z = float(target.pose_in_world.transform_point(reach.wrist_in_tool)[2])
+                low = high = wrist_z
+            else:
+                z = float(target.point_in_world[2])
+                low, high = z - reach.tool_offset_m, z + reach.tool_offset_m
+            for torso in heights:
+                lo, hi = reach_map.height_range_m
+                shift = reach_map.torso_axis[2] * torso
+                if low <= hi + shift and high >= lo + shift:
+                    return True
+        return False
+
     # --- collision checks --------------------------------------------------------------------
 
     def base_is_free(self, base: BaseXYYaw) -> bool:
