@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -84,12 +86,67 @@ def test_maps_are_cached_on_disk_and_rebuilt_when_the_cache_is_bad(private_cache
     again = load_or_build(kin.chain("left"), kin.reach("left"))
     assert np.array_equal(again.occupied, first.occupied)
     assert again.height_range_m == first.height_range_m
-    path.write_bytes(b"not a numpy archive")  # a damaged cache file: rebuilt, no error
-    rebuilt = load_or_build(kin.chain("left"), kin.reach("left"))
-    assert np.array_equal(rebuilt.occupied, first.occupied)
-    assert path.read_bytes()[:2] == b"PK"  # written again (a zip archive)
+    whole = path.read_bytes()
+    damaged = {
+        "not an archive": b"not a numpy archive",
+        "truncated": whole[: len(whole) // 2],
+        "a flipped byte": whole[:200] + bytes([whole[200] ^ 0xFF]) + whole[201:],
+    }
+    for what, data in damaged.items():  # rebuilt, no error, and written again whole
+        path.write_bytes(data)
+        rebuilt = load_or_build(kin.chain("left"), kin.reach("left"))
+        assert np.array_equal(rebuilt.occupied, first.occupied), what
+        assert path.read_bytes() == whole, what
+    # a whole archive of another model's key, or with values no map has: rebuilt
+    for fields in ({"key": np.asarray("0" * 24)}, {"height_range_m": np.array([np.nan, 1.0])}):
+        stored = dict(np.load(path, allow_pickle=False))
+        stored.update(fields)
+        with path.open("wb") as f:
+            np.savez(f, **stored)
+        rebuilt = load_or_build(kin.chain("left"), kin.reach("left"))
+        assert rebuilt.height_range_m == first.height_range_m
     blocked = private_cache / "a-file"
     blocked.write_text("not a folder")
     in_memory = load_or_build(kin.chain("left"), kin.reach("left"), folder=blocked / "sub")
     assert np.array_equal(in_memory.occupied, first.occupied)  # nothing written, no error
     assert cache_folder() == private_cache
+
+
+def test_without_a_home_folder_the_map_stays_in_memory(monkeypatch):
+    def no_home() -> None:
+        raise RuntimeError("could not determine home directory")
+
+    for name in (CACHE_ENV, "XDG_CACHE_HOME", "HOME"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(Path, "home", staticmethod(no_home))
+    kin = RobotKinematics.for_robot("pr2")
+    assert kin.reach_map("right").height_range_m[1] > 1.0
+
+
+def test_cache_file_names_keep_to_the_cache_folder():
+    from spatial_designators.robot.reach_map import _safe
+
+    assert _safe("../../etc/x") == "______etc_x"
+    assert _safe("left") == "left"
+
+
+@pytest.mark.parametrize(("robot", "arm"), [("pr2", "left"), ("pr2", "right"), ("tiago", "arm")])
+def test_the_height_check_admits_every_reachable_tool_pose(robot, arm):
+    """Tool poses of random configurations (any torso height), each grasp roll: admitted."""
+    from spatial_designators.robot.reachability import ReachChecker, ToolTarget
+
+    kin = RobotKinematics.for_robot(robot)
+    scene = {"environment": "kitchen", "robot": {"type": robot, "base": [0.5, 0.0, 0.0]}}
+    with load_scene(scene, visual_shapes=False) as world:
+        checker = ReachChecker(world, kin, ArmIK(kin))
+        rng = np.random.default_rng(3)
+        rolls = kin.spec.grasp.rolls_rad
+        base = Pose.from_xyz_yaw(0.4, -0.3, 0.0, 1.2)
+        for _ in range(300):
+            joints = kin.random_arm_configuration(arm, rng)
+            torso = float(rng.choice(checker.torso_heights_m()))
+            tool = kin.forward(arm, joints, torso, base_pose_in_world=base)
+            target = ToolTarget(pose_in_world=tool, rolls_rad=rolls)
+            assert checker.height_possible(lambda a, b, t=target: t, [arm], base)
+            point = ToolTarget(position_in_world=tool.position)
+            assert checker.height_possible(lambda a, b, t=point: t, [arm], base)

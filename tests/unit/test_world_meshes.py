@@ -57,6 +57,10 @@ def test_bad_stl_files_are_model_load_errors(tmp_path):
     cut.write_bytes(binary_stl(CORNERS[np.array(TRIANGLES)])[:-7])  # truncated binary
     with pytest.raises(ModelLoadError, match=r"cut\.stl"):
         mesh_extreme_points(cut)
+    longer = tmp_path / "longer.stl"
+    longer.write_bytes(binary_stl(CORNERS[np.array(TRIANGLES)]) + b"\0\0")
+    with pytest.raises(ModelLoadError, match="9 triangles need 534 bytes, the file has 536"):
+        mesh_extreme_points(longer)
     text = tmp_path / "text.stl"
     text.write_bytes(b"solid x\n vertex 1 2\nendsolid\n")
     with pytest.raises(ModelLoadError, match="three coordinates"):

@@ -13,7 +13,12 @@ once (no base pose can help: the base moves in the floor plane), instead of afte
 with IK (40 ms per candidate before). The map is cached in memory (per kinematics model) and on
 disk under the user cache folder (:func:`cache_folder`), keyed by a hash of the arm's model
 (joint placements and limits, tool frame) and the map's settings; a missing, unreadable or
-unwritable cache only means a rebuild (about 0.3 s per arm).
+unwritable cache only means a rebuild (about 0.2 s per arm).
+
+Reproducibility: a put-down rejected by the map draws nothing from the resolver's generator
+(the futile base search it replaces drew base poses and IK restarts), so a seeded run that
+meets such a put-down continues with other draws than before the map existed; runs that never
+meet one (the recorded table settings) give the same poses.
 """
 
 from __future__ import annotations
@@ -21,6 +26,9 @@ from __future__ import annotations
 import hashlib
 import io
 import os
+import re
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,7 +49,12 @@ HEIGHT_MARGIN_M = 0.02
 #: Seed of the configurations (the map is the same on every machine).
 MAP_SEED = 20_121_016
 #: Bumped when the map's construction changes (old cache files are then ignored).
-MAP_VERSION = 1
+MAP_VERSION = 2
+#: Wrist positions of fixed configurations hashed into the cache key, and their seed.
+KEY_PROBES = 16
+KEY_PROBE_SEED = 7
+#: The most voxels a map read from the disk may have (a 4 cm map of a 2 m arm has ~60,000).
+MAX_STORED_VOXELS = 4_000_000
 #: Environment variable naming the cache folder (default: the user cache folder).
 CACHE_ENV = "SPATIAL_DESIGNATORS_CACHE"
 
@@ -109,7 +122,17 @@ def model_key(chain: ArmChain, reach: ArmReach) -> str:
     h.update(np.asarray(reach.torso_axis).round(9).tobytes())
     tool = model.frames[chain.tool_frame_id].placement
     h.update(np.asarray(tool.homogeneous, dtype=np.float64).round(9).tobytes())
-    return h.hexdigest()[:20]
+    h.update(repr([j.shortname() for j in model.joints]).encode())
+    # what the map is made of: the wrist at fixed configurations (any change of an axis, a
+    # length or a joint type moves it)
+    data = model.createData()
+    wrist_joint = model.frames[chain.tool_frame_id].parentJoint
+    probe = np.random.default_rng(KEY_PROBE_SEED)
+    for _ in range(KEY_PROBES):
+        angles = probe.uniform(chain.sample_lower, chain.sample_upper)
+        pin.forwardKinematics(model, data, chain.configuration(angles, 0.1))
+        h.update(np.asarray(data.oMi[wrist_joint].translation).round(7).tobytes())
+    return h.hexdigest()[:24]
 
 
 def build_reach_map(chain: ArmChain, reach: ArmReach) -> ReachMap:
@@ -153,36 +176,69 @@ def build_reach_map(chain: ArmChain, reach: ArmReach) -> ReachMap:
 def load_or_build(chain: ArmChain, reach: ArmReach, folder: Path | None = None) -> ReachMap:
     """The arm's map from the disk cache, else built and written there (atomically).
 
-    Any problem with the cache (missing, unreadable, stale, unwritable) means a rebuild; it is
-    never an error.
+    Any problem with the cache (no home folder, a missing, truncated, damaged, stale, hostile or
+    unwritable file) means a rebuild; it is never an error.
     """
-    folder = cache_folder() if folder is None else folder
-    path = folder / f"reach-map-{chain.spec.arm}-{model_key(chain, reach)}.npz"
+    key = model_key(chain, reach)
     try:
-        with np.load(path, allow_pickle=False) as stored:
-            occupied = np.array(stored["occupied"], dtype=bool)
-            occupied.flags.writeable = False
-            o = [float(v) for v in stored["origin_m"]]
-            low, high = (float(v) for v in stored["height_range_m"])
-            if len(o) == 3 and occupied.ndim == 3 and low < high:
-                return ReachMap(
-                    (o[0], o[1], o[2]),
-                    float(stored["resolution_m"]),
-                    occupied,
-                    (low, high),
-                    reach.torso_axis,
-                )
-    except (OSError, KeyError, ValueError, TypeError):
-        pass
+        folder = cache_folder() if folder is None else folder
+        path: Path | None = folder / f"reach-map-{_safe(chain.spec.arm)}-{key}.npz"
+    except (OSError, RuntimeError, KeyError):  # no home folder: the map stays in memory
+        path = None
+    if path is not None:
+        stored = _read(path, key, reach)
+        if stored is not None:
+            return stored
     built = build_reach_map(chain, reach)
-    _write(path, built)
+    if path is not None:
+        _write(path, built, key)
     return built
 
 
-def _write(path: Path, reach_map: ReachMap) -> None:
+def _safe(name: str) -> str:
+    """``name`` with anything but letters, digits, ``-`` and ``_`` replaced (a file name part)."""
+    return re.sub(r"[^A-Za-z0-9_-]", "_", name)[:40]
+
+
+def _read(path: Path, key: str, reach: ArmReach) -> ReachMap | None:
+    """The map stored at ``path`` if it is whole, finite, of this key and settings; else None."""
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            if str(stored["key"]) != key:
+                return None
+            shape = stored["occupied"].shape
+            if len(shape) != 3 or int(np.prod(shape)) > MAX_STORED_VOXELS:
+                return None
+            occupied = np.array(stored["occupied"], dtype=bool)
+            origin = np.asarray(stored["origin_m"], dtype=float)
+            resolution = float(stored["resolution_m"])
+            heights = np.asarray(stored["height_range_m"], dtype=float)
+    except (OSError, EOFError, KeyError, ValueError, TypeError, zipfile.BadZipFile, zlib.error):
+        return None
+    if (
+        origin.shape != (3,)
+        or heights.shape != (2,)
+        or not np.all(np.isfinite(origin))
+        or not np.all(np.isfinite(heights))
+        or resolution != MAP_RESOLUTION_M
+        or not heights[0] < heights[1]
+    ):
+        return None
+    occupied.flags.writeable = False
+    return ReachMap(
+        (float(origin[0]), float(origin[1]), float(origin[2])),
+        resolution,
+        occupied,
+        (float(heights[0]), float(heights[1])),
+        reach.torso_axis,
+    )
+
+
+def _write(path: Path, reach_map: ReachMap, key: str) -> None:
     buffer = io.BytesIO()
     np.savez_compressed(
         buffer,
+        key=np.asarray(key),
         occupied=reach_map.occupied,
         origin_m=np.asarray(reach_map.origin_m),
         resolution_m=np.asarray(reach_map.resolution_m),

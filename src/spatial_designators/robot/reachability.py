@@ -228,17 +228,18 @@ class ReachChecker:
                 continue
             reach_map = self.kinematics.reach_map(arm)
             reach = self.kinematics.reach(arm)
-            if target.pose_in_world is not None:
-                wrist_z = float(target.pose_in_world.transform_point(reach.wrist_in_tool)[2])
-                low = high = wrist_z
-            else:
-                z = float(target.point_in_world[2])
-                low, high = z - reach.tool_offset_m, z + reach.tool_offset_m
-            for torso in heights:
-                lo, hi = reach_map.height_range_m
-                shift = reach_map.torso_axis[2] * torso
-                if low <= hi + shift and high >= lo + shift:
-                    return True
+            for rolled in target.rolled():  # each roll of a grasp puts the wrist elsewhere
+                if rolled.pose_in_world is not None:
+                    z = float(rolled.pose_in_world.transform_point(reach.wrist_in_tool)[2])
+                    low = high = z
+                else:
+                    z = float(rolled.point_in_world[2])
+                    low, high = z - reach.tool_offset_m, z + reach.tool_offset_m
+                for torso in heights:
+                    lo, hi = reach_map.height_range_m
+                    shift = reach_map.torso_axis[2] * torso
+                    if low <= hi + shift and high >= lo + shift:
+                        return True
         return False
 
     # --- collision checks --------------------------------------------------------------------

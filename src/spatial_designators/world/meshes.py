@@ -138,9 +138,15 @@ def _stl_vertices(data: bytes) -> np.ndarray:
             record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
             triangles = np.frombuffer(data, dtype=record, count=count, offset=84)
             return triangles["corners"].reshape(-1, 3).astype(np.float64)
-    text = data.decode("ascii")
-    if not text.lstrip().startswith("solid"):
+    if not data.lstrip().startswith(b"solid"):
+        if len(data) >= 84:
+            count = int.from_bytes(data[80:84], "little")
+            raise ValueError(
+                f"binary STL: {count} triangles need {84 + 50 * count} bytes, the file has "
+                f"{len(data)}"
+            )
         raise ValueError("neither a binary STL nor an ASCII one ('solid ...')")
+    text = data.decode("ascii")
     rows = [line.split()[1:4] for line in text.splitlines() if line.strip().startswith("vertex")]
     if any(len(r) != 3 for r in rows):
         raise ValueError("an ASCII STL 'vertex' line without three coordinates")
