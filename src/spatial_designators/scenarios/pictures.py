@@ -45,6 +45,18 @@ def _crop(grid: Grid, bounds: Bounds | None) -> tuple[int, int, int, int]:
     return r0, max(r0 + 1, r1), c0, max(c0 + 1, c1)
 
 
+def _values_in(costmap: LocationCostmap, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+    """The normalised values of the grid cells ``[r0:r1, c0:c1]`` (zero outside the window)."""
+    out = np.zeros((r1 - r0, c1 - c0), dtype=np.float64)
+    m = costmap.window_matrix
+    wr, wc = costmap.window_offset
+    a0, a1 = max(r0, wr), min(r1, wr + m.shape[0])
+    b0, b1 = max(c0, wc), min(c1, wc + m.shape[1])
+    if a0 < a1 and b0 < b1:
+        out[a0 - r0 : a1 - r0, b0 - c0 : b1 - c0] = m[a0 - wr : a1 - wr, b0 - wc : b1 - wc]
+    return out
+
+
 def _write(path: str | Path, image: np.ndarray) -> Path:
     """Write ``image`` atomically in the format of the extension, creating the folder."""
     from ..outputs import encode_image, write_atomic
@@ -112,8 +124,10 @@ def costmap_image(
 
     grid = costmap.grid
     r0, r1, c0, c1 = _crop(grid, bounds)
-    background = top_view(world, grid)[::-1][r0:r1, c0:c1]  # rows from min y
-    values = np.asarray(costmap.matrix[r0:r1, c0:c1], dtype=np.float64)
+    # only the shown cells: the top view of the crop and the window's values in it (the whole
+    # 7 m x 7 m grid at 1 cm took 4 of a picture's 8 ms)
+    background = top_view(world, grid.subgrid(r0, r1, c0, c1))[::-1]  # rows from min y
+    values = _values_in(costmap, r0, r1, c0, c1)
     peak = float(costmap.max_value) or 1.0
     level = np.clip(np.round(255.0 * values / peak), 0, 255).astype(np.uint8)
     heat = cv2.applyColorMap(level, cv2.COLORMAP_INFERNO)
@@ -141,8 +155,7 @@ def top_view_image(
     import cv2
 
     r0, r1, c0, c1 = _crop(grid, bounds)
-    image = top_view(world, grid)[::-1][r0:r1, c0:c1]
-    image = np.ascontiguousarray(image[::-1])
+    image = top_view(world, grid.subgrid(r0, r1, c0, c1))
     image = cv2.resize(
         image, (image.shape[1] * scale, image.shape[0] * scale), interpolation=cv2.INTER_NEAREST
     )
