@@ -94,8 +94,13 @@ def test_cluttered_tables_succeed_for_20_seeds(seed):
         assert report.success, report.summary()
         assert len(report.placements) == 16
         check_report(world, report)
-        assert [s.objects[0] for s in report.sets] == ["plate-1", "plate-2", "plate-3", "plate-4"]
-        assert all(s.arranged for s in report.sets)
+        assert [s.objects[0] for s in report.arrangements] == [
+            "plate-1",
+            "plate-2",
+            "plate-3",
+            "plate-4",
+        ]
+        assert all(s.arranged for s in report.arrangements)
 
 
 def test_eight_sets_succeed():
@@ -105,7 +110,7 @@ def test_eight_sets_succeed():
         assert report.success, report.summary()
         assert len(report.placements) == 32
         check_report(world, report)
-        assert len(report.sets) == 8 and all(s.arranged for s in report.sets)
+        assert len(report.arrangements) == 8 and all(s.arranged for s in report.arrangements)
 
 
 def test_forks_and_knives_around_one_plate():

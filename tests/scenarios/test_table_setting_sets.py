@@ -134,7 +134,7 @@ def test_a_plate_moves_when_its_fork_finds_no_room(hall):
             d = in_table_frame(p.x, p.y) - plate_uv
             assert side * float(d @ left_uv) > 0.5 * float(np.linalg.norm(d)), name  # 60° cone
             assert float(np.linalg.norm(d)) < 0.4, name
-        (record,) = report.sets
+        (record,) = report.arrangements
         assert record.arranged and record.objects == ("plate-1", "cup-1", "fork-1", "knife-1")
         assert set(record.designators) == set(record.objects) and record.attempts >= 1
         assert report.to_json()["arrangements"][0]["arranged"] is True
@@ -216,7 +216,7 @@ def test_a_set_whose_plate_could_not_be_staged_is_skipped_not_arranged(tmp_path)
     with load_scene({"environment": str(tmp_path / "narrow.urdf")}) as world:
         cfg = TableSettingConfig(sets=1, table="long_table_surface", counter="narrow_shelf_surface")
         report = TableSetting(world, cfg).run()
-        assert not report.success and not report.placements and report.sets == []
+        assert not report.success and not report.placements and report.arrangements == []
         stages = [(f.object, f.stage) for f in report.failures]
         assert ("plate-1", "setup") in stages
         assert {"cup-1", "fork-1", "knife-1"} <= set(world.object_names)  # staged
@@ -270,7 +270,7 @@ def test_sets_are_arranged_on_a_round_table(dining, clutter):
         )
         report = TableSetting(world, cfg).run()
         assert report.success, report.summary()
-        assert len(report.sets) == 4 and all(s.arranged for s in report.sets)
+        assert len(report.arrangements) == 4 and all(s.arranged for s in report.arrangements)
         for record in report.placements:
             obj = world.object(record.object)
             assert obj.aabb_in_world.min_m[2] == pytest.approx(0.72, abs=2e-3), record.object
@@ -293,7 +293,7 @@ def test_sets_are_arranged_on_an_l_shaped_counter(dining):
         )
         report = TableSetting(world, cfg).run()
         assert report.success, report.summary()
-        assert len(report.sets) == 3 and all(s.arranged for s in report.sets)
+        assert len(report.arrangements) == 3 and all(s.arranged for s in report.arrangements)
         for record in report.placements:
             obj = world.object(record.object)
             assert obj.aabb_in_world.min_m[2] == pytest.approx(0.9, abs=2e-3), record.object

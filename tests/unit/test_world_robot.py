@@ -198,7 +198,7 @@ def test_a_kept_arm_solution_stays_free_until_an_object_is_in_its_way():
         assert not checker.still_free(solution.base, solution.arm, joints)
         w.add_object("plate-1", "plate", (-1.0, 1.5))  # on the island, behind the robot
         assert checker.still_free(solution.base, solution.arm, joints, ("cup-1",))
-        boxes = checker.solution_boxes(solution.base, solution.arm, joints)
+        boxes = checker.solution_boxes(solution.base, joints)
         far = w.object("plate-1").aabb_in_world
         assert all((b[0] > far.max_m).any() or (b[1] < far.min_m).any() for b in boxes)
         # a cereal box standing where the robot's base is

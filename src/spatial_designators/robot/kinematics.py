@@ -180,6 +180,9 @@ class RobotKinematics:
         """The arm's reachability map (:mod:`.reach_map`): from memory, the disk cache, or built.
 
         Thread safety: building twice in two threads gives equal maps; either is kept.
+
+        Raises:
+            UnknownNameError: an unknown arm.
         """
         name = self.check_arm(arm)
         cached = self._reach_maps.get(name)

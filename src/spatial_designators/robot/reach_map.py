@@ -82,7 +82,8 @@ class ReachMap:
         origin_m: The corner of voxel ``(0, 0, 0)``, m.
         resolution_m: The voxel edge, m.
         occupied: ``(nx, ny, nz)`` booleans, read-only: some sampled wrist position lies within
-            :data:`GROW_VOXELS` voxels.
+            :data:`GROW_VOXELS` voxels (:meth:`admits`; the put-down check uses the heights
+            only, see the module docstring on per-base pruning and the generator).
         height_range_m: The lowest and highest wrist height reached, with the margin, m.
         torso_axis: The direction the torso lift moves the arm (unit, base frame).
     """
@@ -95,9 +96,13 @@ class ReachMap:
 
     def admits_height(self, wrist_z_m: float, torso_height_m: float) -> bool:
         """Whether a wrist at height ``wrist_z_m`` (base frame, m) is reachable at that torso."""
+        return self.admits_heights(wrist_z_m, wrist_z_m, torso_height_m)
+
+    def admits_heights(self, low_m: float, high_m: float, torso_height_m: float) -> bool:
+        """Whether some wrist height in ``[low_m, high_m]`` (base frame, m) is reachable there."""
         low, high = self.height_range_m
         shift = self.torso_axis[2] * torso_height_m
-        return low + shift <= wrist_z_m <= high + shift
+        return low_m <= high + shift and high_m >= low + shift
 
     def admits(self, wrist_in_base_m: np.ndarray, torso_height_m: float) -> bool:
         """Whether the map holds a wrist position (base frame, m) at that torso height."""

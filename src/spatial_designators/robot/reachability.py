@@ -124,6 +124,10 @@ def base_pose(base: BaseXYYaw) -> Pose:
 class ReachChecker:
     """IK and collision checks of the world's robot (see the module docstring).
 
+    Thread safety: each world query holds the world's lock, but a check made of several (a
+    base check, then an arm check) is not atomic; share a checker only with a world that no
+    other thread changes meanwhile (the reasoner's calls hold the world's lock throughout).
+
     Args:
         world: The world with the robot (never changed).
         kinematics: The robot's model (its spec gives arms, park postures, torso heights).
@@ -219,7 +223,11 @@ class ReachChecker:
         floor plane and turns about the vertical; grasps only turn about it too), so False
         means no base pose can reach the target: the put-down search can stop before drawing
         any base. ``base_in_world`` is any base pose, to evaluate ``target_fn``. Every torso
-        height tried (:meth:`torso_heights_m`) counts.
+        height tried (:meth:`torso_heights_m`) counts. Reads the world (through
+        ``target_fn``) under its lock; the maps are immutable.
+
+        Raises:
+            UnknownNameError: an unknown arm.
         """
         heights = self.torso_heights_m()
         for arm in arms:
@@ -235,11 +243,8 @@ class ReachChecker:
                 else:
                     z = float(rolled.point_in_world[2])
                     low, high = z - reach.tool_offset_m, z + reach.tool_offset_m
-                for torso in heights:
-                    lo, hi = reach_map.height_range_m
-                    shift = reach_map.torso_axis[2] * torso
-                    if low <= hi + shift and high >= lo + shift:
-                        return True
+                if any(reach_map.admits_heights(low, high, torso) for torso in heights):
+                    return True
         return False
 
     # --- collision checks --------------------------------------------------------------------
@@ -299,9 +304,13 @@ class ReachChecker:
         valid (the robot's kinematics do not change). One ms instead of a new base search's
         tens: a scene that gains objects away from the robot keeps its solutions.
 
+        Thread safety: each of its two world queries holds the world's lock; together they
+        are not atomic (another thread may change the world between them).
+
         Raises:
             InvalidInputError: ``joint_positions`` lacks one of the arm's joints (or the
                 torso's, for a robot whose spec lists torso heights).
+            UnknownNameError: an unknown arm.
         """
         names = self.kinematics.arm_joint_names(arm)
         missing = [n for n in names if n not in joint_positions]
@@ -319,13 +328,15 @@ class ReachChecker:
             base, arm, joints, allowed_objects, torso
         )
 
-    def solution_boxes(
-        self, base: BaseXYYaw, arm: str, joint_positions: Mapping[str, float]
-    ) -> np.ndarray:
+    def solution_boxes(self, base: BaseXYYaw, joint_positions: Mapping[str, float]) -> np.ndarray:
         """The robot's link boxes ``(n, 2, 3)`` (m) in both checks of :meth:`still_free`.
 
-        At ``base`` with parked arms, and with ``arm`` at ``joint_positions``: an object whose
-        bounding box meets none of them cannot change :meth:`still_free`'s answer.
+        At ``base`` with parked arms, and with the other arms parked and ``joint_positions``
+        (torso m, arm rad, by URDF name) set: an object whose bounding box meets none of them
+        cannot change :meth:`still_free`'s answer.
+
+        Raises:
+            WorldError: the world has no robot. UnknownNameError: an unknown joint.
         """
         joints = dict(self._park)
         joints.update({k: float(v) for k, v in joint_positions.items()})

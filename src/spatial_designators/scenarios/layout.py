@@ -254,7 +254,7 @@ class Layout:
             checker = self.reasoner.robot.checker
             boxes = self._grasp_boxes.get(plate)
             if boxes is None:
-                boxes = checker.solution_boxes(grasp.base, grasp.arm, grasp.joint_map())
+                boxes = checker.solution_boxes(grasp.base, grasp.joint_map())
                 self._grasp_boxes[plate] = boxes
             box = self.world.object(added).aabb_in_world
             lo = np.asarray(box.min_m) - BOX_MARGIN_M

@@ -50,9 +50,12 @@ class PlacementRecord:
         type: Its type.
         designator: The put-down designator resolved.
         placement: The solution (pose, support, base, arm).
-        candidates: Candidates generated (pick and put-down designators together).
+        candidates: Candidates generated (pick and put-down designators together; for an
+            object laid at its set's arranged pose, the pick's and 1 for the arranged
+            put-down checked again: the search's candidates are in its set's record).
         rejections: Per validator, candidates rejected.
-        ms: Wall time of the whole placement (find, reach, pick, put down, check), ms.
+        ms: Wall time of the whole placement (find, reach, pick, put down, check), ms; the
+            set's arrangement search is in its :class:`SetRecord`.
         resolution_ms: Of which designator resolution, ms.
         displacement_m: How far it moved in the stability check, m.
         stable: ``displacement_m`` below 1 cm.
@@ -161,7 +164,8 @@ class TableSettingReport:
         expected: How many objects were to be laid.
         placements: The laid objects, in order.
         failures: What could not be set up or laid, with diagnostics.
-        sets: Each set's arrangement search, in order.
+        arrangements: Each set's arrangement search, in order (``arrangements`` in
+            report.json; ``sets`` there is the number of sets).
         seconds: Wall time of the whole run, s.
         interrupted: The run was stopped (KeyboardInterrupt) before its end.
         files: The pictures written beside report.json (names in its folder).
@@ -171,7 +175,7 @@ class TableSettingReport:
     expected: int = 0
     placements: list[PlacementRecord] = field(default_factory=list)
     failures: list[Failure] = field(default_factory=list)
-    sets: list[SetRecord] = field(default_factory=list)
+    arrangements: list[SetRecord] = field(default_factory=list)
     seconds: float = 0.0
     interrupted: bool = False
     files: list[str] = field(default_factory=list)
@@ -189,8 +193,12 @@ class TableSettingReport:
     @property
     def resolution_s(self) -> float:
         """Time spent resolving designators and arranging sets, s."""
-        laid = sum(p.resolution_ms for p in self.placements)
-        return (laid + sum(s.ms for s in self.sets)) / 1000.0
+        return sum(p.resolution_ms for p in self.placements) / 1000.0 + self.arrangement_s
+
+    @property
+    def arrangement_s(self) -> float:
+        """Time spent arranging sets (all attempts), s."""
+        return sum(s.ms for s in self.arrangements) / 1000.0
 
     def to_json(self) -> dict[str, Any]:
         """The content of report.json."""
@@ -203,8 +211,8 @@ class TableSettingReport:
             "seed": self.config.seed,
             "placements": [p.to_json() for p in self.placements],
             "failures": [f.to_json() for f in self.failures],
-            "arrangements": [s.to_json() for s in self.sets],
-            "arrangement_s": sum(s.ms for s in self.sets) / 1000.0,
+            "arrangements": [s.to_json() for s in self.arrangements],
+            "arrangement_s": self.arrangement_s,
             "interrupted": self.interrupted,
             "files": list(self.files),
         }

@@ -368,7 +368,7 @@ class TableSetting:
                     )
             except SpatialDesignatorError as e:  # e.g. a designator the world cannot ground
                 plan.attempts += 1
-                plan.failures = (str(e),)
+                plan.failures = (f"{plate.name}'s set: {e}",)
                 return plan
             plan.attempts += 1
             plan.candidates += arrangement.candidates
@@ -472,7 +472,7 @@ class TableSetting:
         start = time.perf_counter()
         plan = self._arrange_set(staged)
         plan.seconds = time.perf_counter() - start
-        report.sets.append(
+        report.arrangements.append(
             SetRecord(
                 objects=tuple(i.name for i in staged),
                 arranged=plan.arrangement is not None,
@@ -546,6 +546,8 @@ class TableSetting:
 @dataclass
 class SetPlan:
     """A set's arrangement search: the arrangement (None: none found, or no longer valid).
+
+    Thread safety: one run's working state; not shared.
 
     Attributes:
         arrangement: The successful arrangement, while the set's objects are laid at it.

@@ -36,18 +36,23 @@ def mesh_hull_points(
         if not isinstance(mesh, trimesh.Trimesh):  # force="mesh" gives one, or raises
             raise ValueError(f"not a triangle mesh ({type(mesh).__name__})")
         vertices = np.asarray(mesh.vertices, dtype=np.float64) * np.asarray(scale, dtype=float)
-        if len(vertices) < 4:
-            raise ValueError(f"only {len(vertices)} vertices")
-        if not np.all(np.isfinite(vertices)):
-            raise ValueError("a vertex coordinate is not finite")
-        if np.abs(vertices).max() > MAX_MODEL_LENGTH_M:
-            raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
+        _check_vertices(vertices)
         hull = trimesh.convex.convex_hull(vertices)
         return read_only(np.asarray(hull.vertices, dtype=np.float64))
     except ModelLoadError:
         raise
     except Exception as e:  # trimesh raises many types for bad files
         raise ModelLoadError(f"cannot read mesh '{mesh_path}': {e}") from e
+
+
+def _check_vertices(vertices: np.ndarray) -> None:
+    """Raise ValueError unless there are 4 vertices or more, all finite and within bounds."""
+    if len(vertices) < 4:
+        raise ValueError(f"only {len(vertices)} vertices")
+    if not np.all(np.isfinite(vertices)):
+        raise ValueError("a vertex coordinate is not finite")
+    if np.abs(vertices).max() > MAX_MODEL_LENGTH_M:
+        raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
 
 
 def mesh_triangles(
@@ -112,12 +117,7 @@ def mesh_extreme_points(
             return mesh_hull_points(mesh_path, scale)
         data = mesh_path.read_bytes()
         vertices = _stl_vertices(data) * np.asarray(scale, dtype=float)
-        if len(vertices) < 4:
-            raise ValueError(f"only {len(vertices)} vertices")
-        if not np.all(np.isfinite(vertices)):
-            raise ValueError("a vertex coordinate is not finite")
-        if np.abs(vertices).max() > MAX_MODEL_LENGTH_M:
-            raise ValueError(f"a vertex lies beyond +-{MAX_MODEL_LENGTH_M:g} m")
+        _check_vertices(vertices)
         return read_only(np.unique(vertices, axis=0))
     except ModelLoadError:
         raise

@@ -375,7 +375,12 @@ class World:
         Also of the objects it holds; world frame. ``base`` and ``joint_positions`` place the
         robot as :meth:`robot_collisions` does (and put it back exactly). A cheap
         necessary condition for contact: an object whose box meets none of them touches no
-        part of the robot so placed.
+        part of the robot so placed. Holds the world's lock (the robot is moved and put back
+        in one step).
+
+        Raises:
+            WorldError: the world has no robot. UnknownNameError: an unknown joint.
+            InvalidInputError: a joint value out of its limits or not movable.
         """
         return self._contacts.robot_boxes(base, joint_positions)
 
