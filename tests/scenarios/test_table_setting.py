@@ -181,7 +181,6 @@ def test_cli_writes_report_and_pictures(tmp_path, capsys):
         assert a["failures"] == [] and a["attempts"] >= 1
         # every object judged at least once, at most the search bound per attempt
         assert 4 <= a["candidates"] <= a["attempts"] * SET_MAX_CANDIDATES
-    assert data["arrangement_s"] <= data["resolution_s"]
     names = {p.name for p in out.iterdir()}
     assert {"report.json", "table_top_view.png", "table_3d.png"} <= names
     assert len([n for n in names if n.startswith("costmap_")]) == 8

@@ -281,6 +281,25 @@ def resting_at(ctx: RelationContext, designator: Designator, top_z_m: float) -> 
     return constant_height_generator(top_z_m - ctx.bottom_z(ctx.placed(designator), Pose()))
 
 
+def resting_footprint(
+    ctx: RelationContext, subject: Subject, top_z_m: float, slack_m: float
+) -> tuple[float, Any, Any] | None:
+    """How well ``subject`` rests at ``top_z_m`` (m), its footprint, and that in the world.
+
+    ``(soft_at_most(|bottom - top_z_m|, slack_m), footprint, world outline polygon)``, or None
+    when it does not rest there at all: the first half of the scores of ``(on OBJ)`` and
+    ``(in C)``.
+    """
+    from .footprint import footprint_in_world, placed_footprint
+
+    pose = subject.pose_in_world
+    rests = soft_at_most(abs(ctx.bottom_z(subject.placed, pose) - top_z_m), slack_m)
+    if rests == 0.0:
+        return None
+    shape = placed_footprint(ctx, subject.placed)
+    return rests, shape, footprint_in_world(shape, pose.x, pose.y, pose.yaw)
+
+
 def angle_between(a_rad: float, b_rad: float) -> float:
     """The absolute difference of two angles, wrapped to [0, pi], radians."""
     return abs(math.remainder(a_rad - b_rad, 2.0 * math.pi))

@@ -54,13 +54,20 @@ from ..world.containers import (
     object_interior,
     type_interior,
 )
-from .contract import Relation, Subject, fixed_yaws, refuse_itself, resting_at, soft_at_most
+from .contract import (
+    Relation,
+    Subject,
+    fixed_yaws,
+    refuse_itself,
+    resting_at,
+    resting_footprint,
+    soft_at_most,
+)
 from .footprint import (
     ANY_YAW_SAMPLES,
     TURNING_KEYS,
     Footprint,
     allowed_in,
-    footprint_in_world,
     placed_footprint,
 )
 from .properties import single
@@ -269,13 +276,10 @@ class In(Relation):
         interior = self._interior_or_none(ctx, name)
         if interior is None:
             return 0.0
-        pose = subject.pose_in_world
-        bottom = ctx.bottom_z(subject.placed, pose)
-        rests = soft_at_most(abs(bottom - interior.bottom_z_m), BOTTOM_SLACK_M)
-        if rests == 0.0:
+        resting = resting_footprint(ctx, subject, interior.bottom_z_m, BOTTOM_SLACK_M)
+        if resting is None:
             return 0.0
-        shape = placed_footprint(ctx, subject.placed)
-        outline = footprint_in_world(shape, pose.x, pose.y, pose.yaw)
+        rests, _, outline = resting
         region = interior.region.geometry
         beyond = outline.difference(region)
         if beyond.is_empty or beyond.area <= 0.0:

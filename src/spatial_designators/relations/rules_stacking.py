@@ -54,13 +54,20 @@ from ..costmaps import PolygonCost
 from ..errors import InvalidInputError, NoCandidatesError
 from ..world.geometry import transform_points
 from .context import UnknownObjectError
-from .contract import Relation, Subject, fixed_yaws, refuse_itself, resting_at, soft_at_most
+from .contract import (
+    Relation,
+    Subject,
+    fixed_yaws,
+    refuse_itself,
+    resting_at,
+    resting_footprint,
+    soft_at_most,
+)
 from .footprint import (
     ANY_YAW_SAMPLES,
     TURNING_KEYS,
     Footprint,
     allowed_in,
-    footprint_in_world,
     placed_footprint,
     turned_xy,
 )
@@ -307,13 +314,10 @@ class OnObject(Relation):
         face = top_face(ctx, obj)
         if face.radius_m <= 0.0:
             return 0.0
-        pose = subject.pose_in_world
-        bottom = ctx.bottom_z(subject.placed, pose)
-        on_top = soft_at_most(abs(bottom - face.top_z_m), HEIGHT_SLACK_M)
-        if on_top == 0.0:
+        resting = resting_footprint(ctx, subject, face.top_z_m, HEIGHT_SLACK_M)
+        if resting is None:
             return 0.0
-        shape = placed_footprint(ctx, subject.placed)
-        outline = footprint_in_world(shape, pose.x, pose.y, pose.yaw)
+        on_top, shape, outline = resting
         corners = shapely.points(np.asarray(outline.exterior.coords))
         overhang = float(np.max(shapely.distance(face.polygon, corners)))
         inside = soft_at_most(overhang, OVERHANG_SLACK_M)

@@ -216,7 +216,7 @@ class TableSetting:
         pick_candidates, pick_rejections = 0, dict[str, int]()
         if robot:
             pick_candidates, pick_rejections, resolution_s = self._pick(item)
-        designator = self.reasoner.location(self._designator_text(item))
+        designator = self._designator(item)
         description = designator.description_text()
         try:
             t = time.perf_counter()
@@ -264,17 +264,19 @@ class TableSetting:
             stable=moved < STABLE_DISPLACEMENT_M,
         )
 
-    def _designator_text(self, item: TableItem) -> str:
+    def _designator(self, item: TableItem) -> LocationDesignator:
         """The item's put-down designator, with ``(reachable-by TYPE)`` when there is a robot.
 
         Plates are checked reachable by their ``(context table-setting)`` anyway.
         """
-        if self.world.robot is None or item.type == "plate":
-            return item.designator
         designator = self.reasoner.location(item.designator)
-        return designator.with_properties(
-            ("reachable-by", robot_type(self.world))
-        ).description_text()
+        if self.world.robot is None or item.type == "plate":
+            return designator
+        return designator.with_properties(("reachable-by", robot_type(self.world)))
+
+    def _designator_text(self, item: TableItem) -> str:
+        """:meth:`_designator` as text (what a set's arrangement is given)."""
+        return self._designator(item).description_text()
 
     def _resolve_alone(
         self, item: TableItem, designator: LocationDesignator, description: str
