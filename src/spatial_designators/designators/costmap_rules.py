@@ -32,8 +32,10 @@ within 1 mm of a candidate height (when the costmap has height generators).
 from __future__ import annotations
 
 import dataclasses
+import threading
 import weakref
-from collections.abc import Callable, Iterable, Iterator
+from collections import OrderedDict
+from collections.abc import Callable, Hashable, Iterable, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
 from ..costmaps import (
@@ -65,6 +67,10 @@ if TYPE_CHECKING:
 
 #: The thesis's costmap validator threshold on value / max (later CRAM: 0.10).
 DEFAULT_COSTMAP_THRESHOLD = 0.20
+#: Merged costmaps kept for designators of the same plan key (:meth:`CostmapSupport.set_plan_key`).
+MAX_PLANS = 64
+#: A plan key not in the store (a stored plan may be None: no rule applies).
+_NO_PLAN = object()
 #: Height tolerance of the costmap validator, m.
 HEIGHT_TOLERANCE_M = 1e-3
 
@@ -113,6 +119,9 @@ class CostmapSupport:
         self._sampler: SamplerPolicy = sampler
         self._auto: AutoSampler | None = None
         self._explain: Callable[[Designator, LocationCostmap], str | None] | None = None
+        self._plan_key: Callable[[Designator], Hashable | None] | None = None
+        self._plans: OrderedDict[Hashable, LocationCostmap | None] = OrderedDict()
+        self._plans_lock = threading.Lock()
 
     @property
     def sampler(self) -> SamplerPolicy:
@@ -144,6 +153,18 @@ class CostmapSupport:
         The relation rules install one that names the relations that contradict each other.
         """
         self._explain = explain
+
+    def set_plan_key(self, key: Callable[[Designator], Hashable | None] | None) -> None:
+        """Install what says when two designators have the same merged costmap (None: never).
+
+        ``key(designator)`` returns a hashable value equal for designators whose derivation
+        gives equal costmaps in the world as it is (the relation rules install one: the
+        properties with a new object's name replaced by its type, the world's and the rule
+        base's revisions, the knowledge), or None to derive anew. Equal keys share one costmap:
+        the rule engine's derivation, the cost functions and the window are reused.
+        """
+        self._plan_key = key
+        self._plans.clear()
 
     def choose_sampler(self, designator: Designator) -> SamplerName:
         """The sampler the policy picks for ``designator`` (its ``(sampler ...)`` aside)."""
@@ -177,9 +198,23 @@ class CostmapSupport:
         first = designator.first()
         if first in self._cache:
             return self._cache[first]
+        plan = None if self._plan_key is None else self._plan_key(first)
+        if plan is not None:
+            with self._plans_lock:
+                shared = self._plans.get(plan, _NO_PLAN)
+                if shared is not _NO_PLAN:
+                    self._plans.move_to_end(plan)
+            if shared is not _NO_PLAN:
+                cm = self._cache[first] = cast("LocationCostmap | None", shared)
+                return cm
         solution = self.rule_base.first("(merged-desig-costmap ?d ?cm)", {"?d": first})
         cm = None if solution is None else _costmap_arg(solution["?cm"], "merged-desig-costmap")
         self._cache[first] = cm
+        if plan is not None:
+            with self._plans_lock:
+                self._plans[plan] = cm
+                while len(self._plans) > MAX_PLANS:
+                    self._plans.popitem(last=False)
         return cm
 
     def computed_costmap(self, designator: Designator) -> LocationCostmap | None:

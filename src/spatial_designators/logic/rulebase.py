@@ -74,6 +74,9 @@ class RuleBase:
         self._functions: dict[str, Callable[..., Any]] = {}
         self._goal_cache: dict[str, Term] = {}  # query text -> term (terms are immutable)
         self._counter = itertools.count(1)
+        #: Grows with every change of the rules (clauses added or removed, predicates or
+        #: functions defined): caches of derived data key on it.
+        self.revision = 0
         self._machine = Machine(
             self,
             self._entries,
@@ -133,6 +136,7 @@ class RuleBase:
             if pred is None:
                 pred = entry[1][len(clause.args)] = Predicate(clause.name, len(clause.args))
             pred.add(clause)
+        self.revision += 1
         return len(compiled)
 
     def remove_module(self, module: str | None) -> int:
@@ -151,6 +155,7 @@ class RuleBase:
                     del entry[1][arity]
             if not entry[1]:
                 del self._entries[name]
+        self.revision += 1
         return removed
 
     def modules(self) -> list[str | None]:
@@ -192,6 +197,7 @@ class RuleBase:
         if not callable(fn):
             raise InvalidInputError(f"cannot register {fn!r} as '{name}': it is not callable")
         self._functions[name] = fn
+        self.revision += 1
 
     def function(self, name: str) -> Callable[..., Any]:
         """Return the callable registered as ``name`` (raise ``UnknownFunctionError``)."""
@@ -236,6 +242,7 @@ class RuleBase:
             what = "a control construct" if entry[0] == CONTROL else "defined by clauses"
             raise InvalidClauseError(f"cannot define '{name}' in Python: it is {what}")
         self._entries[name] = (DET if deterministic else NONDET, handler, arity)
+        self.revision += 1
 
     def fresh_var(self, name: str = "?G") -> FreshVar:
         """Return a new variable, distinct from every other, for goals built by host code."""

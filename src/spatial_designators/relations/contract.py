@@ -172,6 +172,8 @@ class RelationRegistry:
     def __init__(self, relations: Iterable[Relation] = ()) -> None:
         self._lock = threading.Lock()
         self._by_key: dict[str, tuple[Relation, ...]] = {}
+        #: Grows with every relation added: caches derived from the relations key on it.
+        self.revision = 0
         for relation in relations:
             self.add(relation)
 
@@ -200,6 +202,7 @@ class RelationRegistry:
             by_key = dict(self._by_key)
             by_key[key] = (*by_key.get(key, ()), relation)
             self._by_key = by_key
+            self.revision += 1
 
     def keys(self) -> tuple[str, ...]:
         """The relation keys, in registration order."""

@@ -19,6 +19,7 @@ sampled
 
 from __future__ import annotations
 
+from collections.abc import Hashable
 from typing import TYPE_CHECKING, Any
 
 from ..costmaps import LocationCostmap
@@ -171,3 +172,61 @@ def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
     validators.install(resolver, ctx)
     resolver.costmaps.set_auto_sampler(lambda d: choose_sampler(ctx, d))
     resolver.costmaps.set_explainer(lambda d, cm: explain_vanished(ctx, d, cm))
+    resolver.costmaps.set_plan_key(lambda d: plan_key(ctx, rb, d))
+
+
+def _plain(value: Any) -> bool:
+    """Whether a property value is data (text, numbers, lists of them), not an object."""
+    if isinstance(value, (str, int, float, bool)):
+        return True
+    return isinstance(value, tuple) and all(_plain(v) for v in value)
+
+
+def plan_key(ctx: RelationContext, rb: RuleBase, designator: Designator) -> Hashable | None:
+    """The key under which designators share one derivation of their merged costmap.
+
+    Issue 16's plans (see :meth:`..designators.costmap_rules.CostmapSupport.set_plan_key`). The
+    rules read the world (where a reference stands, what is a surface, the robot), the
+    rule base and the knowledge; the cost functions read the placed object's type, never the
+    name of an object that is not in the world yet. So the key is the properties, with such a
+    new name replaced by its type, and the world's and rule base's revisions and the knowledge
+    and relations in use; None (derive anew) for values that are not plain data (a nested
+    designator).
+    """
+    world = ctx.world
+    properties = []
+    for key, value in designator.properties:
+        if not _plain(value):
+            return None
+        if key == "for" and isinstance(value, str) and value not in world.object_names:
+            value = ("a new", ctx.placed(designator).type)
+        properties.append((key, value))
+    return (
+        designator.kind,
+        tuple(properties),
+        world.revision,
+        world.object_types.revision,
+        rb.revision,
+        _Same(ctx.knowledge),
+        _Same(ctx.relations),
+        ctx.relations.revision,
+    )
+
+
+class _Same:
+    """A key part equal only to a part holding the same object (identity, not value).
+
+    It keeps the object alive while the key is stored: an ``id()`` alone could be reused by a
+    later object once the first is gone.
+    """
+
+    __slots__ = ("thing",)
+
+    def __init__(self, thing: object) -> None:
+        self.thing = thing
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Same) and other.thing is self.thing
+
+    def __hash__(self) -> int:
+        return id(self.thing)

@@ -144,6 +144,8 @@ class ObjectTypeRegistry:
         """Start with ``types`` (see :meth:`with_builtin_types` for the tableware)."""
         self._types: dict[str, ObjectType] = {}
         self._shapes: dict[str, ObjectShape] = {}
+        #: Grows with every registration: caches derived from the types key on it.
+        self.revision = 0
         for t in types:
             self.register(t)
 
@@ -162,6 +164,7 @@ class ObjectTypeRegistry:
                 raise ModelLoadError(f"model file '{path}' of type '{object_type.name}' not found")
         self._types[object_type.name] = object_type
         self._shapes.pop(object_type.name, None)
+        self.revision += 1
         return object_type
 
     def register_urdf(

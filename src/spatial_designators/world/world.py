@@ -6,10 +6,11 @@ Life cycle :mod:`.client`, :mod:`.environments` and surfaces, :mod:`.objects`, t
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import threading
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from ..pose import Pose
@@ -72,6 +73,28 @@ class World:
         self._contacts = Contacts(client, self._objects, self._robot_body)
         self._state = State(client)
         self._physics = Physics(client, self._objects, self._state)
+        self._revision = 0
+
+    @contextlib.contextmanager
+    def _changing(self) -> Iterator[None]:
+        """Hold the lock for a change; count it in :attr:`revision` once it is done."""
+        with self._client.lock:
+            try:
+                yield
+            finally:
+                self._revision += 1
+
+    @property
+    def revision(self) -> int:
+        """A number that grows with every change of the world, failed attempts included.
+
+        Objects added, moved, removed, attached or detached, the robot added, moved or its joints
+        set, an environment added, a snapshot restored: caches of derived data key on it
+        (a designator's costmap). Probes that put things back exactly (contacts at a pose,
+        :meth:`settle`) do not count. Read it while holding :attr:`lock` to pair it with what
+        you read.
+        """
+        return self._revision
 
     # --- life cycle (client.py) ------------------------------------------------------------
     @property
@@ -125,7 +148,8 @@ class World:
             ModelLoadError: the file, a mesh or a package cannot be found or read.
             DuplicateNameError: the environment name or one of its surface names is taken.
         """
-        return self._environments.add(urdf, packages, name=name, surface_links=surface_links)
+        with self._changing():
+            return self._environments.add(urdf, packages, name=name, surface_links=surface_links)
 
     def environment(self, name: str) -> SemanticMap:
         """Return the semantic map of environment ``name``."""
@@ -197,7 +221,10 @@ class World:
         Raises:
             DuplicateNameError, UnknownNameError (type), InvalidInputError (NaN, bad shape).
         """
-        return self._objects.add(name, object_type, pose_in_world, yaw_rad=yaw_rad, surface=surface)
+        with self._changing():
+            return self._objects.add(
+                name, object_type, pose_in_world, yaw_rad=yaw_rad, surface=surface
+            )
 
     def object(self, name: str) -> WorldObject:
         """Return the object called ``name`` as it is now."""
@@ -218,7 +245,8 @@ class World:
 
     def remove_object(self, name: str) -> None:
         """Remove an object (detaching it first if held)."""
-        self._objects.remove(name)
+        with self._changing():
+            self._objects.remove(name)
 
     def move_object(
         self,
@@ -229,15 +257,18 @@ class World:
         surface: str | Surface | None = None,
     ) -> Pose:
         """Move an object (same forms as :meth:`add_object`; a held one stays held); its pose."""
-        return self._objects.move(name, pose_in_world, yaw_rad=yaw_rad, surface=surface)
+        with self._changing():
+            return self._objects.move(name, pose_in_world, yaw_rad=yaw_rad, surface=surface)
 
     def attach(self, name: str, robot_link: str) -> None:
         """Fix an object to a robot link at their current relative pose; it follows the link."""
-        self._objects.attach(name, robot_link)
+        with self._changing():
+            self._objects.attach(name, robot_link)
 
     def detach(self, name: str) -> None:
         """Release an attached object where it is; :class:`WorldError` if it is not attached."""
-        self._objects.detach(name)
+        with self._changing():
+            self._objects.detach(name)
 
     @property
     def attachments(self) -> Mapping[str, str]:
@@ -267,7 +298,8 @@ class World:
             WorldError: the world has a robot already. UnknownNameError: unknown robot type or
                 joint. InvalidInputError: a value outside its joint's limits (nothing is kept).
         """
-        return self._robot_body.add(body, base=base, joint_positions=joint_positions or {})
+        with self._changing():
+            return self._robot_body.add(body, base=base, joint_positions=joint_positions or {})
 
     @property
     def robot(self) -> RobotModel | None:
@@ -276,7 +308,8 @@ class World:
 
     def set_robot_base(self, base: BaseXYYaw | Pose) -> None:
         """Put the robot's base frame at ``(x, y, yaw)`` (m, m, rad) on the floor, or a Pose."""
-        self._robot_body.set_base(base)
+        with self._changing():
+            self._robot_body.set_base(base)
 
     @property
     def robot_base_pose(self) -> Pose:
@@ -296,7 +329,8 @@ class World:
             UnknownNameError: a name is not a movable joint. InvalidInputError: NaN or a value
                 outside the joint's limits. Nothing changes when any value is rejected.
         """
-        self._robot_body.set_joint_positions(positions)
+        with self._changing():
+            self._robot_body.set_joint_positions(positions)
 
     def joint_positions(self) -> dict[str, float]:
         """Positions of all movable joints by name (rad or m)."""
@@ -398,7 +432,8 @@ class World:
             StaleSnapshotError: the snapshot is of another world, or a body it needs was
                 discarded (by restoring an older snapshot).
         """
-        self._state.restore(snapshot)
+        with self._changing():
+            self._state.restore(snapshot)
 
     def copy(self) -> World:
         """An independent copy in a new client: environments, objects, robot and holds."""
