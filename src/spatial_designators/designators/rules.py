@@ -17,7 +17,9 @@ Installed into every :class:`~spatial_designators.designators.Resolver`'s rule b
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+import threading
+import weakref
+from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
@@ -143,8 +145,14 @@ def grounding_solutions(rb: RuleBase, predicate: str, designator: Designator) ->
         yield solution["?solution"]
 
 
-def _grounding_generator(rb: RuleBase, predicate: str) -> Callable[[Designator], Iterator[Any]]:
-    """The generator of the solutions of ``(PREDICATE designator ?solution)``."""
+def _grounding_generator(
+    rb: RuleBase, predicate: str, solutions: Callable[[Designator], Iterable[Any]] | None = None
+) -> Callable[[Designator], Iterator[Any]]:
+    """The generator of the solutions of ``(PREDICATE designator ?solution)``.
+
+    ``solutions``: where they come from instead of a query of their own (the location
+    groundings the validator reuses).
+    """
 
     def generate(designator: Designator) -> Iterator[Any]:
         if designator.kind == "location":
@@ -154,9 +162,18 @@ def _grounding_generator(rb: RuleBase, predicate: str) -> Callable[[Designator],
                         f"(location L) needs a location designator, got {value!r:.80} in "
                         f"{designator.description_text()}"
                     )
+        if solutions is not None:
+            return _lazily(solutions, designator)
         return grounding_solutions(rb, predicate, designator)
 
     return generate
+
+
+def _lazily(
+    solutions: Callable[[Designator], Iterable[Any]], designator: Designator
+) -> Iterator[Any]:
+    """Yield ``solutions(designator)``, computed when the first one is asked for."""
+    yield from solutions(designator)
 
 
 def install_designator_rules(resolver: Resolver) -> None:
@@ -173,16 +190,36 @@ def install_designator_rules(resolver: Resolver) -> None:
     resolver.register_keys("object", OBJECT_KEYS)
     resolver.register_keys("action", ACTION_KEYS)
 
+    # A designator's groundings, per designator and rule-base revision: the validator judges
+    # every candidate of a stream against the same ones (a rule query each was ~7 % of a
+    # simple resolution, bench/resolve.py).
+    known: weakref.WeakKeyDictionary[Designator, tuple[int, list[Any]]] = (
+        weakref.WeakKeyDictionary()
+    )
+    lock = threading.Lock()
+
+    def groundings_of(designator: Designator) -> list[Any]:
+        with lock:
+            kept = known.get(designator)
+        if kept is not None and kept[0] == rb.revision:
+            return kept[1]
+        revision = rb.revision
+        found = list(grounding_solutions(rb, "location-grounding", designator))
+        with lock:
+            known[designator] = (revision, found)
+        return found
+
     for kind in DESIGNATOR_KINDS:
         predicate = f"{kind}-grounding"
-        resolver.register_generator(
-            predicate, _grounding_generator(rb, predicate), priority=10, kinds=(kind,)
+        generate = _grounding_generator(
+            rb, predicate, groundings_of if kind == "location" else None
         )
+        resolver.register_generator(predicate, generate, priority=10, kinds=(kind,))
 
     def grounding_validator(designator: Designator, candidate: Any) -> Verdict:
         if not isinstance(candidate, Pose):
             return Verdict.UNKNOWN
-        groundings = list(grounding_solutions(rb, "location-grounding", designator))
+        groundings = groundings_of(designator)
         if not groundings:
             return Verdict.UNKNOWN
         for g in groundings:
