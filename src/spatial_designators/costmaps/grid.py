@@ -28,6 +28,8 @@ _CELL_TOLERANCE = 1e-6
 MAX_CELLS = 100_000_000
 """The most cells a grid may have (100 x 100 m at 1 cm): a float32 matrix of 400 MB. More is
 an absurd extent or resolution (a 1 km surface, 1e-9 m cells) that would exhaust memory."""
+#: Sub-grids a grid keeps (:meth:`Grid.subgrid`); more clear the store.
+MAX_SUBGRIDS = 256
 
 
 def _finite(value: float, what: str) -> float:
@@ -227,6 +229,13 @@ class Grid:
         The sub-grid's centre coordinates (:attr:`xs`, :attr:`ys`) are the parent's, bit for
         bit, so a function evaluates identically on a window and on the full grid.
         """
+        key = (row0, row1, col0, col1)
+        # Sub-grids are immutable: the last ones made are kept (a costmap's window is asked
+        # for by every build; making one costs ~8 us, a tenth of a counter's window build).
+        made: dict[tuple[int, int, int, int], Grid] = self.__dict__.setdefault("_subgrids", {})
+        sub = made.get(key)
+        if sub is not None:
+            return sub
         if not (0 <= row0 <= row1 <= self.rows and 0 <= col0 <= col1 <= self.cols):
             raise InvalidInputError(
                 f"cell range rows {row0}:{row1}, cols {col0}:{col1} not within shape {self.shape}"
@@ -237,6 +246,9 @@ class Grid:
         # Seed the cached coordinate vectors with the parent's values (read-only views).
         sub.__dict__["xs"] = self.xs[col0:col1]
         sub.__dict__["ys"] = self.ys[row0:row1]
+        if len(made) >= MAX_SUBGRIDS:
+            made.clear()
+        made[key] = sub
         return sub
 
     def window(self, xmin: float, ymin: float, xmax: float, ymax: float) -> Grid:

@@ -19,6 +19,7 @@ performance notes:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -116,7 +117,7 @@ def compute_product(
     if sparse is not None:
         out[...] = 0.0
         out.ravel()[sparse[0]] = sparse[3]
-    _normalise(out, [f.name for f in functions])
+    _normalise(out, functions)
     return window, out
 
 
@@ -142,17 +143,25 @@ def _enter_sparse(
     return idx, window.xs[cols], window.ys[rows], out.ravel()[idx]
 
 
-def _normalise(out: np.ndarray, names: list[str]) -> None:
+def _normalise(out: np.ndarray, functions: Sequence[CostFunction]) -> None:
+    """Divide ``out`` by its sum; refuse a non-finite, negative or vanishing product.
+
+    The search for negative values (a pass over the window) runs only when some function is
+    not non-negative by construction (:attr:`CostFunction.nonnegative`).
+    """
     total = float(out.sum())
-    if not np.isfinite(total):
+    if not math.isfinite(total):
+        names = [f.name for f in functions]
         raise InvalidDistributionError(
             f"the product of cost functions {names} has non-finite values", names
         )
-    if out.size and float(out.min()) < 0.0:
+    if not all(f.nonnegative for f in functions) and out.size and float(out.min()) < 0.0:
+        names = [f.name for f in functions]
         raise InvalidDistributionError(
             f"the product of cost functions {names} has negative values", names
         )
     if total <= 0.0:
+        names = [f.name for f in functions]
         raise InvalidDistributionError(
             f"the product of cost functions {names} is zero everywhere", names
         )

@@ -40,7 +40,7 @@ from .footprint import placed_footprint
 from .support_check import FLAT_TOLERANCE_M, footprint_inside, ground_under, probe_points
 
 if TYPE_CHECKING:
-    from ..costmaps import LocationCostmap
+    from ..costmaps import CostFunction, LocationCostmap
     from ..designators import Designator, Resolver
 
 #: Overlap with the environment (m) beyond which a placement is inside furniture. Real maps'
@@ -58,11 +58,17 @@ COLLISION_PRIORITY = 6
 SUPPORT_PRIORITY = 6.5
 
 
+def _ordered(cm: LocationCostmap) -> tuple[CostFunction, ...]:
+    return tuple(evaluation_order(cm.functions))
+
+
 def _product_at(cm: LocationCostmap, x_m: float, y_m: float) -> float:
     """The (unnormalised) product of the costmap's functions at one point."""
     value = 1.0
-    for fn in evaluation_order(cm.functions):
-        v = fn.values(np.array([x_m]), np.array([y_m]))
+    xs, ys = np.array([x_m]), np.array([y_m])
+    # the order is fixed with the costmap: sorted once, not for every candidate
+    for fn in cm.derived("relations/evaluation-order", _ordered):
+        v = fn.values(xs, ys)
         value *= float(np.broadcast_to(v, (1,))[0])
         if value == 0.0:
             break

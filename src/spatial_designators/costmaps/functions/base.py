@@ -46,6 +46,16 @@ class CostFunction(ABC):
     name: str
     score: float
     _cheap: ClassVar[bool] = False
+    _nonnegative: ClassVar[bool] = False
+
+    @property
+    def nonnegative(self) -> bool:
+        """Whether the function's values are >= 0 by construction (checked when it is built).
+
+        A product of such functions needs no search for negative values when normalised
+        (one pass over the window fewer); user functions (:class:`FunctionCost`) say False.
+        """
+        return self._nonnegative
 
     @property
     def cheap(self) -> bool:

@@ -6,7 +6,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import KW_ONLY, dataclass
 from functools import cached_property
-from typing import cast
+from typing import ClassVar, cast
 
 import numpy as np
 
@@ -43,8 +43,38 @@ class GaussianCost(CostFunction):
     _: KW_ONLY
     name: str = ""
     score: float = 6.0
+    _nonnegative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
+        if not self._plain_parameters():
+            self._check_parameters()
+        a, b, c = (float(v) for v in (*self.covariance_m2[0], self.covariance_m2[1][1]))
+        object.__setattr__(self, "mean_xy_m", (float(self.mean_xy_m[0]), float(self.mean_xy_m[1])))
+        object.__setattr__(self, "covariance_m2", ((a, b), (b, c)))
+        if not self.name:
+            mx, my = self.mean_xy_m
+            object.__setattr__(self, "name", f"gaussian({mx:.6g},{my:.6g};{a:.6g},{b:.6g},{c:.6g})")
+        self._check_name_and_score()
+
+    def _plain_parameters(self) -> bool:
+        """Whether mean and covariance are valid tuples of finite numbers (checked without numpy).
+
+        The rules pass plain tuples; numpy's checks of two small arrays cost ~15 us, half of
+        building a gaussian (bench/costmaps.py builds its functions for every window).
+        """
+        mean, cov = self.mean_xy_m, self.covariance_m2
+        if not (type(mean) is tuple and len(mean) in (2, 3) and type(cov) is tuple):
+            return False
+        if len(cov) != 2 or not all(type(row) is tuple and len(row) == 2 for row in cov):
+            return False
+        numbers = (*mean, *cov[0], *cov[1])
+        if not all(type(v) in (float, int) and math.isfinite(v) for v in numbers):
+            return False
+        (a, b), (b2, c) = cov
+        return b == b2 and a > 0.0 and a * c - b * b > 0.0
+
+    def _check_parameters(self) -> None:
+        """Check mean and covariance of any array-like form (raise InvalidInputError)."""
         mean = np.asarray(self.mean_xy_m, dtype=float).ravel()
         cov = np.asarray(self.covariance_m2, dtype=float)
         if mean.size not in (2, 3) or not np.all(np.isfinite(mean)):
@@ -59,13 +89,8 @@ class GaussianCost(CostFunction):
             raise InvalidInputError(f"covariance_m2 must be symmetric, got {cov.tolist()}")
         if cov[0, 0] <= 0.0 or np.linalg.det(cov) <= 0.0:
             raise InvalidInputError(f"covariance_m2 must be positive definite, got {cov.tolist()}")
-        a, b, c = float(cov[0, 0]), float(cov[0, 1]), float(cov[1, 1])
         object.__setattr__(self, "mean_xy_m", (float(mean[0]), float(mean[1])))
-        object.__setattr__(self, "covariance_m2", ((a, b), (b, c)))
-        if not self.name:
-            mx, my = self.mean_xy_m
-            object.__setattr__(self, "name", f"gaussian({mx:.6g},{my:.6g};{a:.6g},{b:.6g},{c:.6g})")
-        self._check_name_and_score()
+        object.__setattr__(self, "covariance_m2", tuple(tuple(float(v) for v in r) for r in cov))
 
     @classmethod
     def isotropic(

@@ -49,6 +49,7 @@ class PolygonCost(CostFunction):
     name: str = ""
     score: float = 3.0
     _cheap: ClassVar[bool] = True
+    _nonnegative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         v = np.asarray(self.vertices_xy_m, dtype=float)

@@ -60,6 +60,7 @@ class MatrixCost(CostFunction):
     name: str
     score: float = 5.0
     _cheap: ClassVar[bool] = True
+    _nonnegative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         self._check_name_and_score()
@@ -149,6 +150,7 @@ class PaddedOccupancyCost(CostFunction):
     name: str
     score: float = 10.0
     _cheap: ClassVar[bool] = True
+    _nonnegative: ClassVar[bool] = True
     padded: MatrixCost = field(init=False, repr=False)
 
     def __post_init__(self) -> None:

@@ -23,12 +23,21 @@ from ..workspace import Workspace
 from ._rows import apply_row_intervals, centre_columns, centre_range, keep_block
 from .base import CostFunction
 
+#: Element types of a point that :func:`_point` checks without numpy.
+_NUMBER_TYPES = (float, int, np.float64, np.float32)
+
 _COMPARISONS: Mapping[str, Callable[[np.ndarray, float], np.ndarray]] = MappingProxyType(
     {"<": operator.lt, ">": operator.gt, "<=": operator.le, ">=": operator.ge}
 )
 
 
 def _point(p: object, what: str) -> tuple[float, float]:
+    # Plain tuples of numbers (what the rules pass) skip numpy: np.asarray + np.all on two
+    # numbers cost ~6 us a call, a third of building the bench's window (bench/costmaps.py).
+    if type(p) is tuple and len(p) in (2, 3) and all(type(v) in _NUMBER_TYPES for v in p):
+        x, y = float(p[0]), float(p[1])
+        if all(math.isfinite(v) for v in p):
+            return (x, y)
     a = np.asarray(p, dtype=float).ravel()
     if a.size not in (2, 3) or not np.all(np.isfinite(a)):
         raise InvalidInputError(f"{what} must be 2 (or 3) finite numbers (m), got {p!r}")
@@ -64,6 +73,7 @@ class RangeCost(CostFunction):
     name: str = ""
     score: float = 2.0
     _cheap: ClassVar[bool] = True
+    _nonnegative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "centre_xy_m", _point(self.centre_xy_m, "centre_xy_m"))
@@ -121,6 +131,7 @@ class AxisBoundaryCost(CostFunction):
     name: str = ""
     score: float = 5.0
     _cheap: ClassVar[bool] = True
+    _nonnegative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         if self.axis not in get_args(Axis):
@@ -191,6 +202,7 @@ class OrientedBoxCost(CostFunction):
     name: str = ""
     score: float = 3.0
     _cheap: ClassVar[bool] = True
+    _nonnegative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "centre_xy_m", _point(self.centre_xy_m, "centre_xy_m"))
