@@ -28,6 +28,9 @@ FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthChe
 
 coord = st.floats(-1.5, 1.5, allow_nan=False)
 GRID = Grid.from_size(3.0, 3.0, 0.05, (-1.5, -1.5))
+#: Products whose largest value is below this lie in float32's denormal range (~1e-38): hypothesis
+#: found full-covariance gaussians far from a disc (max 2.6e-39) where flushing changes cells.
+UNDERFLOW = 1e-30
 
 
 @st.composite
@@ -82,7 +85,11 @@ def test_windowed_product_equals_the_full_grid_product(fns: list[CostFunction]) 
     dense = np.ones(GRID.shape, np.float64)
     for f in {f.name: f for f in reversed(fns)}.values():  # one per name, the first registered
         dense *= f.evaluate(GRID)
-    if m is None:
+    if np.isfinite(dense.max()) and dense.max() < UNDERFLOW:
+        # float32 underflow: functions may flush such values (GaussianCost says so), so the
+        # product may vanish or keep only some cells; it must still be a distribution
+        assert m is None or (abs(float(m.sum()) - 1.0) < 1e-3 and float(m.min()) >= 0.0)
+    elif m is None:
         assert dense.sum() == 0.0 or not np.isfinite(dense.sum())
     else:
         np.testing.assert_allclose(m, dense / dense.sum(), rtol=1e-4, atol=1e-7)
