@@ -126,3 +126,42 @@ def test_plans_are_bounded(world):
     for k in range(MAX_PLANS + 10):  # every x another shape
         costmap(r, f"((on {ISLAND}) (for plate-1) (context table-setting) (object-count {k + 1}))")
     assert len(r.resolver.costmaps._plans) == MAX_PLANS
+
+
+def test_groundings_are_queried_once_per_designator(world, monkeypatch):
+    """The grounding validator judges every candidate against the designator's groundings,
+    queried once (was: a rule query per candidate)."""
+    from spatial_designators.designators import rules
+
+    calls = []
+    real = rules.grounding_solutions
+
+    def counting(rb, predicate, designator):
+        calls.append(designator)
+        return real(rb, predicate, designator)
+
+    monkeypatch.setattr(rules, "grounding_solutions", counting)
+    r = SpatialReasoner(world, seed=0)
+    entry = r.resolver._validators["location-grounding"]
+    judged = []
+    validate = entry.function
+    entry.function = lambda d, c: judged.append(d) or validate(d, c)
+    text = f"((on {ISLAND}) (for plate-9) (sampler random))"
+    result = r.resolve(text, n=6)
+    assert len(result.solutions) == 6
+    assert len(calls) == len({id(d) for d in calls})  # one query per designator of the chain
+    assert len(judged) >= len(calls) and len(calls) <= 6
+    # a designator judged many times: still one query
+    d = r.location(text)
+    calls.clear()
+    for _ in range(5):
+        entry.function(d, result.solutions[0].pose_in_world)
+    assert len(calls) == 1
+
+
+def test_a_given_pose_is_still_honoured(world):
+    r = SpatialReasoner(world, seed=0)
+    pose = r.resolve(f"((on {ISLAND}) (for plate-9))").solutions[0].pose_in_world
+    given = f"((pose ({pose.x} {pose.y} {pose.z})) (on {ISLAND}) (for plate-9))"
+    again = r.resolve(given).solutions[0].pose_in_world
+    assert abs(again.x - pose.x) < 0.025 and abs(again.y - pose.y) < 0.025
