@@ -290,3 +290,40 @@ def test_function_cost_validation() -> None:
     with pytest.raises(InvalidInputError):
         FunctionCost("f", 1.0, lambda x, y: x, bounds_xy_m=(1.0, 0.0, 0.0, 1.0))
     assert FunctionCost("f", 1.0, lambda x, y: x, (0, 0, 1, 2)).bounds() == (0.0, 0.0, 1.0, 2.0)
+
+
+def test_a_near_singular_covariance_is_refused_like_numpy_refuses_it():
+    """The plain-tuple check agrees with numpy's determinant (a review found one it passed)."""
+    from spatial_designators.costmaps import GaussianCost
+    from spatial_designators.errors import InvalidInputError
+
+    cov = ((5.07766478786265, -6.798279362624313), (-6.798279362624313, 9.101940404328595))
+    with pytest.raises(InvalidInputError, match="positive definite"):
+        GaussianCost((0.0, 0.0), cov)
+    with pytest.raises(InvalidInputError, match="positive definite"):
+        GaussianCost((0.0, 0.0), ((10**20, 10**20 - 1), (10**20 - 1, 10**20)))
+    ok = GaussianCost((0.0, 0.0), ((2.0, 0.5), (0.5, 1.0)))
+    assert ok.covariance_m2 == ((2.0, 0.5), (0.5, 1.0))
+
+
+def test_a_subclass_with_values_of_its_own_is_not_trusted_to_stay_non_negative():
+    from dataclasses import dataclass
+
+    from spatial_designators.costmaps import Grid, LocationCostmap, RangeCost
+    from spatial_designators.errors import InvalidDistributionError
+
+    @dataclass(frozen=True)
+    class Negative(RangeCost):
+        def values(self, x_m, y_m):
+            return -np.ones(np.broadcast(x_m, y_m).shape)
+
+        def multiply_into(self, grid, out, work):
+            out *= -1.0
+
+    assert RangeCost((0.0, 0.0), 1.0).nonnegative
+    assert not Negative((0.0, 0.0), 1.0).nonnegative
+    cm = LocationCostmap(Grid.from_size(1.0, 1.0, 0.1, (-0.5, -0.5)))
+    cm.add_function(RangeCost((0.0, 0.0), 10.0, name="all"))
+    cm.add_function(Negative((0.0, 0.0), 1.0, name="neg", score=1.0))
+    with pytest.raises(InvalidDistributionError, match="negative"):
+        cm.window_matrix  # noqa: B018

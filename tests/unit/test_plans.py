@@ -27,22 +27,27 @@ def costmap(reasoner, text):
     return reasoner.resolver.costmaps.costmap(reasoner.location(text))
 
 
+def shared(a, b) -> bool:
+    """Whether two designators' costmaps come from one derivation (one computed matrix)."""
+    return a.window_matrix is b.window_matrix
+
+
 def test_one_shape_one_costmap_until_the_world_or_the_rules_change(world):
     r = SpatialReasoner(world, seed=0)
     a = costmap(r, f"((on {ISLAND}) (for plate-7))")
-    assert costmap(r, f"((on {ISLAND}) (for plate-8))") is a  # a new name: its type counts
-    assert costmap(r, f"((on {ISLAND}) (for cup-7))") is not a  # another type
-    assert costmap(r, f"((on {ISLAND}) (for cup-1))") is not costmap(
-        r, f"((on {ISLAND}) (for cup-2))"
+    assert shared(costmap(r, f"((on {ISLAND}) (for plate-8))"), a)  # a new name: its type
+    assert not shared(costmap(r, f"((on {ISLAND}) (for cup-7))"), a)  # another type
+    assert not shared(
+        costmap(r, f"((on {ISLAND}) (for cup-1))"), costmap(r, f"((on {ISLAND}) (for cup-2))")
     )
     near = costmap(r, "((left-of plate-1) (near plate-1) (for fork-3))")
-    assert costmap(r, "((left-of plate-1) (near plate-1) (for fork-4))") is near
+    assert shared(costmap(r, "((left-of plate-1) (near plate-1) (for fork-4))"), near)
     world.move_object("plate-1", (-1.0, 1.2))  # the reference moved: derived again
     moved = costmap(r, "((left-of plate-1) (near plate-1) (for fork-5))")
-    assert moved is not near
+    assert not shared(moved, near)
     assert moved.window != near.window
     r.resolver.rule_base.add("(some-fact 1)", module="test")
-    assert costmap(r, "((left-of plate-1) (near plate-1) (for fork-6))") is not moved
+    assert not shared(costmap(r, "((left-of plate-1) (near plate-1) (for fork-6))"), moved)
 
 
 def test_plans_give_the_same_poses_as_fresh_derivations(world):
@@ -93,7 +98,7 @@ def test_a_type_registered_again_is_derived_again(world):
     before = world.object_types.revision
     world.object_types.register(world.object_types.get("bowl"), replace=True)
     assert world.object_types.revision == before + 1
-    assert costmap(r, f"((on {ISLAND}) (for bowl-8))") is not a
+    assert not shared(costmap(r, f"((on {ISLAND}) (for bowl-8))"), a)
 
 
 def test_other_knowledge_is_derived_again(world):
@@ -103,7 +108,7 @@ def test_other_knowledge_is_derived_again(world):
     a = costmap(r, f"((on {ISLAND}) (for bowl-7))")
     r.knowledge = Knowledge.default()  # an equal but other knowledge base
     r.context.knowledge = r.knowledge
-    assert costmap(r, f"((on {ISLAND}) (for bowl-8))") is not a
+    assert not shared(costmap(r, f"((on {ISLAND}) (for bowl-8))"), a)
 
 
 def test_a_nested_designator_has_no_plan(world):
@@ -165,3 +170,43 @@ def test_a_given_pose_is_still_honoured(world):
     given = f"((pose ({pose.x} {pose.y} {pose.z})) (on {ISLAND}) (for plate-9))"
     again = r.resolve(given).solutions[0].pose_in_world
     assert abs(again.x - pose.x) < 0.025 and abs(again.y - pose.y) < 0.025
+
+
+def test_an_int_and_a_float_are_other_shapes(world):
+    """``2`` and ``2.0`` are equal in Python, yet a rule refuses one of them."""
+    from spatial_designators.errors import InvalidInputError
+
+    r = SpatialReasoner(world, seed=0)
+    shape = f"((on {ISLAND}) (context table-setting) (object-count 2) (for plate-7))"
+    assert r.resolve(shape).solutions
+    with pytest.raises(InvalidInputError, match="whole number"):
+        r.resolve(shape.replace("(object-count 2)", "(object-count 2.0)").replace("-7", "-8"))
+
+
+def test_a_rule_naming_the_new_object_keeps_its_name_in_the_key(world):
+    r = SpatialReasoner(world, seed=0)
+    rb = r.resolver.rule_base
+    from spatial_designators.costmaps import GaussianCost
+
+    rb.register("vip-gauss", lambda: GaussianCost.isotropic((-1.0, 1.5), 0.2))
+    rb.add(
+        "(<- (desig-costmap ?d ?cm) (desig-prop ?d (for cup-7)) (costmap ?cm)"
+        " (costmap-add-function vip (vip-gauss) ?cm))",
+        module="test",
+    )
+    vip = costmap(r, f"((on {ISLAND}) (for cup-7))")
+    other = costmap(r, f"((on {ISLAND}) (for cup-8))")
+    assert any("vip" in name for name in vip.function_names)
+    assert not any("vip" in name for name in other.function_names)
+
+
+def test_what_one_caller_adds_to_its_costmap_stays_its_own(world):
+    from spatial_designators.costmaps import GaussianCost
+
+    r = SpatialReasoner(world, seed=0)
+    mine = costmap(r, f"((on {ISLAND}) (for cup-7))")
+    mine.add_function(GaussianCost.isotropic((-1.0, 1.5), 0.05, name="mine"))
+    theirs = costmap(r, f"((on {ISLAND}) (for cup-8))")
+    assert shared(mine, theirs)
+    assert "mine" not in theirs.function_names
+    assert len(r.resolve(f"((on {ISLAND}) (for cup-9))").solutions) == 1

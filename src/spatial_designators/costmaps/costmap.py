@@ -55,6 +55,25 @@ class LocationCostmap:
         self._window_offset = (0, 0)
         self._derived: dict[str, object] = {}
 
+    def shared_copy(self) -> LocationCostmap:
+        """A costmap of the same functions and generators that shares this one's matrix.
+
+        When this costmap is computed, the copy shares its read-only matrix and the tables
+        derived from it (:meth:`derived`: sampler tables), so neither is built again; else the
+        copy computes its own. Functions or generators registered on either later do not
+        reach the other (the plans of :mod:`~spatial_designators.designators.costmap_rules`
+        hand out such copies of one derivation).
+        """
+        copy = LocationCostmap(self._grid, name=self.name, workspace=self._workspace)
+        copy._functions = list(self._functions)
+        copy._heights = list(self._heights)
+        copy._orientations = list(self._orientations)
+        if self.computed:
+            copy._window, copy._window_matrix = self._window, self._window_matrix
+            copy._window_offset = self._window_offset
+            copy._derived = self._derived
+        return copy
+
     # --- registration --------------------------------------------------------------------------
 
     def add_function(self, fn: CostFunction) -> None:

@@ -160,11 +160,18 @@ class CostmapSupport:
         ``key(designator)`` returns a hashable value equal for designators whose derivation
         gives equal costmaps in the world as it is (the relation rules install one: the
         properties with a new object's name replaced by its type, the world's and the rule
-        base's revisions, the knowledge), or None to derive anew. Equal keys share one costmap:
-        the rule engine's derivation, the cost functions and the window are reused.
+        base's revisions, the knowledge), or None to derive anew. Equal keys share one
+        derivation: the rule engine's proof, the cost functions, the computed window and its
+        sampler tables are reused; each designator gets its own
+        :meth:`~spatial_designators.costmaps.LocationCostmap.shared_copy`.
+
+        Thread safety: the store is locked; designators sharing a plan also share its sampler
+        tables, so continue their chains while holding the world's lock (as
+        :class:`~spatial_designators.SpatialReasoner` does).
         """
-        self._plan_key = key
-        self._plans.clear()
+        with self._plans_lock:
+            self._plan_key = key
+            self._plans.clear()
 
     def choose_sampler(self, designator: Designator) -> SamplerName:
         """The sampler the policy picks for ``designator`` (its ``(sampler ...)`` aside)."""
@@ -205,16 +212,26 @@ class CostmapSupport:
                 if shared is not _NO_PLAN:
                     self._plans.move_to_end(plan)
             if shared is not _NO_PLAN:
-                cm = self._cache[first] = cast("LocationCostmap | None", shared)
+                stored = cast("LocationCostmap | None", shared)
+                cm = None if stored is None else stored.shared_copy()
+                self._cache[first] = cm
                 return cm
         solution = self.rule_base.first("(merged-desig-costmap ?d ?cm)", {"?d": first})
         cm = None if solution is None else _costmap_arg(solution["?cm"], "merged-desig-costmap")
-        self._cache[first] = cm
+        if plan is not None and cm is not None:
+            # the plan keeps the computed original; every designator gets a copy sharing its
+            # matrix (what one caller registers on its costmap stays its own)
+            try:
+                cm.window_matrix  # noqa: B018 - computed once for every designator of the plan
+            except CostmapError:
+                plan = None  # e.g. the product vanishes: raised to each caller as before
         if plan is not None:
             with self._plans_lock:
                 self._plans[plan] = cm
                 while len(self._plans) > MAX_PLANS:
                     self._plans.popitem(last=False)
+            cm = None if cm is None else cm.shared_copy()
+        self._cache[first] = cm
         return cm
 
     def computed_costmap(self, designator: Designator) -> LocationCostmap | None:

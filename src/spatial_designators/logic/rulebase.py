@@ -14,7 +14,7 @@ from .errors import InvalidClauseError, UnknownFunctionError
 from .reader import read, read_all
 from .solver import Machine
 from .substitution import Substitution
-from .terms import FreshVar, Term, Var, term_variables, to_python, to_term
+from .terms import FreshVar, Symbol, Term, Var, term_variables, to_python, to_term
 from .unify import substitute
 
 DEFAULT_MAX_DEPTH = 100_000
@@ -77,6 +77,7 @@ class RuleBase:
         #: Grows with every change of the rules (clauses added or removed, predicates or
         #: functions defined): caches of derived data key on it.
         self.revision = 0
+        self._symbols: tuple[int, frozenset[str]] | None = None  # (revision, names in clauses)
         self._machine = Machine(
             self,
             self._entries,
@@ -138,6 +139,27 @@ class RuleBase:
             pred.add(clause)
         self.revision += 1
         return len(compiled)
+
+    def mentions(self, name: str) -> bool:
+        """Whether some clause names the symbol (or string) ``name`` literally.
+
+        Caches keyed on a placed object's type rather than its name (plans) ask this first: a
+        rule matching ``(for cup-7)`` itself makes that name matter. Cached per revision.
+
+        Thread safety: safe to call while no thread changes the rules.
+        """
+        known = self._symbols
+        if known is None or known[0] != self.revision:
+            revision = self.revision
+            names: set[str] = set()
+            for entry in list(self._entries.values()):
+                if entry[0] != CLAUSES:
+                    continue
+                for pred in list(entry[1].values()):
+                    for clause in pred.clauses:
+                        _collect_names(clause.source, names)
+            known = self._symbols = (revision, frozenset(names))
+        return name in known[1]
 
     def remove_module(self, module: str | None) -> int:
         """Remove every clause ``module`` added; return how many. Unknown modules remove 0.
@@ -333,3 +355,16 @@ class RuleBase:
 def _check_limit(name: str, value: object) -> None:
     if type(value) is not int or value < 1:
         raise InvalidInputError(f"{name} must be a positive int, got {value!r}")
+
+
+def _collect_names(term: object, names: set[str]) -> None:
+    """Add the names of the symbols and the strings in ``term`` to ``names`` (no recursion)."""
+    stack = [term]
+    while stack:
+        t = stack.pop()
+        if type(t) is tuple:
+            stack.extend(t)
+        elif type(t) is Symbol:
+            names.add(t.name)
+        elif type(t) is str:
+            names.add(t)

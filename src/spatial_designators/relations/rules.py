@@ -175,11 +175,21 @@ def install_relation_rules(resolver: Resolver, ctx: RelationContext) -> None:
     resolver.costmaps.set_plan_key(lambda d: plan_key(ctx, rb, d))
 
 
-def _plain(value: Any) -> bool:
-    """Whether a property value is data (text, numbers, lists of them), not an object."""
-    if isinstance(value, (str, int, float, bool)):
-        return True
-    return isinstance(value, tuple) and all(_plain(v) for v in value)
+def _typed(value: Any) -> Hashable | None:
+    """A property value as key data, its type included, or None when it is not plain data.
+
+    ``2`` and ``2.0`` differ (rules check types), as do ``0.0`` and ``-0.0``; a nested
+    designator or any other object is not plain data.
+    """
+    kind = type(value)
+    if kind is str or kind is int or kind is bool:
+        return (kind.__name__, value)
+    if kind is float:
+        return ("float", repr(value))  # -0.0 and 0.0 differ
+    if kind is tuple:
+        parts = tuple(_typed(v) for v in value)
+        return None if any(p is None for p in parts) else ("tuple", parts)
+    return None
 
 
 def plan_key(ctx: RelationContext, rb: RuleBase, designator: Designator) -> Hashable | None:
@@ -187,23 +197,33 @@ def plan_key(ctx: RelationContext, rb: RuleBase, designator: Designator) -> Hash
 
     Issue 16's plans (see :meth:`..designators.costmap_rules.CostmapSupport.set_plan_key`). The
     rules read the world (where a reference stands, what is a surface, the robot), the
-    rule base and the knowledge; the cost functions read the placed object's type, never the
-    name of an object that is not in the world yet. So the key is the properties, with such a
-    new name replaced by its type, and the world's and rule base's revisions and the knowledge
-    and relations in use; None (derive anew) for values that are not plain data (a nested
-    designator).
+    rule base and the knowledge; the library's cost functions read the placed object's type,
+    never the name of an object that is not in the world yet. So the key is the properties
+    (typed), with such a new name replaced by its type unless a clause of the rule base names
+    it, and the world, its and its object types' revisions, the rule base's revision, the
+    knowledge and the relations in use; None (derive anew) for values that are not plain data
+    (a nested designator). Python extensions (relations, host predicates, functions) that
+    derive costmaps from a new object's name must turn plans off
+    (``resolver.costmaps.set_plan_key(None)``).
     """
     world = ctx.world
     properties = []
     for key, value in designator.properties:
-        if not _plain(value):
+        typed = _typed(value)
+        if typed is None:
             return None
-        if key == "for" and isinstance(value, str) and value not in world.object_names:
-            value = ("a new", ctx.placed(designator).type)
-        properties.append((key, value))
+        if (
+            key == "for"
+            and isinstance(value, str)
+            and value not in world.object_names
+            and not rb.mentions(value)
+        ):
+            typed = ("a new", ctx.placed(designator).type)
+        properties.append((key, typed))
     return (
         designator.kind,
         tuple(properties),
+        _Same(world),
         world.revision,
         world.object_types.revision,
         rb.revision,

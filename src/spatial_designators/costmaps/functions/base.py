@@ -48,6 +48,13 @@ class CostFunction(ABC):
     _cheap: ClassVar[bool] = False
     _nonnegative: ClassVar[bool] = False
 
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        super().__init_subclass__(**kwargs)
+        # a subclass computing its own values is not known to stay >= 0 unless it says so
+        overrides = any(n in cls.__dict__ for n in ("values", "multiply_into", "assign_into"))
+        if overrides and "_nonnegative" not in cls.__dict__:
+            cls._nonnegative = False
+
     @property
     def nonnegative(self) -> bool:
         """Whether the function's values are >= 0 by construction (checked when it is built).

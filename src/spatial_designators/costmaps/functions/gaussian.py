@@ -19,6 +19,8 @@ from .base import MATRIX_DTYPE, CostFunction
 # stays above ~1e-30 of the peak, out of float32's slow denormal range.
 _FACTOR_FLUSH = 1e-15
 _EXPONENT_FLOOR = -110.0  # exp() of anything lower is 0.0 in float32
+# The fast parameter check accepts det > this * a * c only (see GaussianCost._plain_parameters).
+_DEFINITE_MARGIN = 1e-6
 
 
 @dataclass(frozen=True)
@@ -68,10 +70,12 @@ class GaussianCost(CostFunction):
         if len(cov) != 2 or not all(type(row) is tuple and len(row) == 2 for row in cov):
             return False
         numbers = (*mean, *cov[0], *cov[1])
-        if not all(type(v) in (float, int) and math.isfinite(v) for v in numbers):
-            return False
+        if not all(type(v) is float and math.isfinite(v) for v in numbers):
+            return False  # ints (exact, possibly huge) and the rest take numpy's path
         (a, b), (b2, c) = cov
-        return b == b2 and a > 0.0 and a * c - b * b > 0.0
+        # clearly positive definite only: near-singular matrices take numpy's determinant, whose
+        # rounding may differ from a * c - b * b
+        return b == b2 and a > 0.0 and a * c - b * b > _DEFINITE_MARGIN * a * c
 
     def _check_parameters(self) -> None:
         """Check mean and covariance of any array-like form (raise InvalidInputError)."""
