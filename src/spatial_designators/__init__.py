@@ -1,7 +1,9 @@
 """spatial_designators: qualitative spatial descriptions of locations resolved to robot poses.
 
 Heavy layers (the pybullet world, the robot kinematics) are imported lazily by their
-subpackages; importing this package has no side effects. Reasoner plug-ins
+subpackages; importing this package has no side effects (beyond a
+:class:`logging.NullHandler` on the ``spatial_designators`` logger: the library logs what it
+decides, at DEBUG and INFO, and never configures logging itself). Reasoner plug-ins
 (:class:`ReasonerPlugin`, :class:`PluginContext`) are in :mod:`.plugins`; the default ones
 (the robot reasoning) are named there, so the reasoner imports no plug-in.
 """
@@ -9,6 +11,7 @@ subpackages; importing this package has no side effects. Reasoner plug-ins
 from __future__ import annotations
 
 import importlib
+import logging
 from typing import TYPE_CHECKING, Any
 
 from .errors import (
@@ -31,6 +34,8 @@ if TYPE_CHECKING:
     from .reasoner import SpatialReasoner as SpatialReasoner
     from .relations.describe import describe as describe
 
+logging.getLogger(__name__).addHandler(logging.NullHandler())
+
 _LAZY = {
     "PluginContext": "plugins",
     "ReasonerPlugin": "plugins",
@@ -50,4 +55,4 @@ def __getattr__(name: str) -> Any:
     return getattr(importlib.import_module(f"{__name__}.{module}"), name)
 
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

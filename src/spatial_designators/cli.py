@@ -4,20 +4,30 @@ Subcommands import their layers lazily so ``--help`` and ``--version`` stay fast
 0 success, 2 bad input (message on stderr), 3 a designator could not be resolved (``arrange``:
 the arrangement cannot be met), 130 interrupted (Ctrl-C: one line on stderr, no traceback).
 
-While a command runs, file descriptor 1 points at stderr and ``sys.stdout`` at a copy of the
-real standard output (:func:`spatial_designators.outputs.native_output_to_stderr`): whatever
-native code (pybullet) prints goes to stderr, and stdout holds only what the command prints
-(``--json`` output is pure JSON).
+While a command runs, file descriptor 1 points away from the real standard output and
+``sys.stdout`` at a copy of it, so stdout holds only what the command prints (``--json`` output
+is pure JSON). What native code prints (pybullet's ``b3Warning`` lines while URDFs and meshes
+load) goes to stderr (:func:`~spatial_designators.outputs.native_output_to_stderr`); pybullet's
+``pybullet build time`` banner is dropped (pybullet is first imported with both descriptors on
+``/dev/null``) unless ``-v``.
+
+Global flags, before the command: ``-q/--quiet`` hides the table-setting command's progress
+lines and drops native output (:func:`~spatial_designators.outputs.native_output_to_devnull`);
+``-v/--verbose`` shows the banner too and the ``spatial_designators`` logger's records from
+DEBUG up on stderr. Only the command line configures logging; the library only logs.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import importlib
 import json
+import logging
 import signal
 import sys
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 from . import __version__
@@ -31,6 +41,23 @@ EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_UNRESOLVED = 3
 EXIT_INTERRUPTED = 130
+
+
+#: The format of log records on stderr with ``-v``.
+LOG_FORMAT = "%(levelname)s %(name)s: %(message)s"
+
+
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """``--help`` with ``(default: ...)`` after every option that has a default worth showing.
+
+    Not for flags (their default is False) or options without a default (None): "(default:
+    False)" and "(default: None)" say nothing.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default is None or action.default is False:
+            return action.help
+        return super()._get_help_string(action)
 
 
 class _Interrupted(KeyboardInterrupt):
@@ -186,18 +213,20 @@ def _cmd_table_setting(args: argparse.Namespace) -> int:
         )
     scene = args.scene or kitchen_scene(robot_type=args.robot or "pr2")
     world = load_scene(scene)
+    quiet = getattr(args, "quiet", False)
     with world:
         run = TableSetting(
             world,
             config,
-            progress=lambda line: print(printable(line), file=sys.stderr, flush=True),
+            progress=None if quiet else _progress_line,
             pictures_dir=output,
         )
         try:
             report = run.run()
             if output is not None:
                 written = write_outputs(run, report, output)
-                print(f"wrote {len(written)} files to {printable(args.out)}", file=sys.stderr)
+                if not quiet:
+                    print(f"wrote {len(written)} files to {printable(args.out)}", file=sys.stderr)
         except KeyboardInterrupt:
             if output is None or not output.started:
                 raise _Interrupted("nothing written") from None
@@ -211,6 +240,11 @@ def _cmd_table_setting(args: argparse.Namespace) -> int:
     else:
         print(report.summary())
     return EXIT_OK if report.success else EXIT_UNRESOLVED
+
+
+def _progress_line(line: str) -> None:
+    """Print one progress line of a command on stderr (not with ``-q``)."""
+    print(printable(line), file=sys.stderr, flush=True)
 
 
 def _print_summary(summary: dict[str, Any]) -> None:
@@ -252,16 +286,34 @@ def build_parser() -> argparse.ArgumentParser:
             "Resolve qualitative spatial descriptions of locations (CRAM location designators) "
             "to poses in a pybullet projection world."
         ),
+        formatter_class=_HelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    chatter = parser.add_mutually_exclusive_group()
+    chatter.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        help="no progress lines and no pybullet output on stderr (only errors)",
+    )
+    chatter.add_argument(
+        "-v",
+        "--verbose",
+        action="store_true",
+        help="also pybullet's build banner and the library's DEBUG log records on stderr",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     inspect = sub.add_parser(
         "inspect",
         help="load a scene file (or the built-in kitchen) and list its surfaces and objects",
+        formatter_class=_HelpFormatter,
     )
     inspect.add_argument(
-        "scene", nargs="?", default="kitchen", help="scene JSON file, or 'kitchen' (built-in)"
+        "scene",
+        nargs="?",
+        default="kitchen",
+        help="scene JSON file, or 'kitchen' for the built-in one",
     )
     inspect.add_argument("--json", action="store_true", help="print the scene as JSON")
     inspect.set_defaults(handler=_cmd_inspect)
@@ -270,7 +322,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("resolve", _cmd_resolve, "resolve a location designator against a scene"),
         ("costmap", _cmd_costmap, "draw a designator's costmap over a top view of the scene"),
     ):
-        cmd = sub.add_parser(name, help=text)
+        cmd = sub.add_parser(name, help=text, formatter_class=_HelpFormatter)
         cmd.add_argument("scene", help="scene JSON file, or 'kitchen' (built-in)")
         cmd.add_argument(
             "designator", help="the description, e.g. '((left-of plate-1) (for fork-1))'"
@@ -280,7 +332,10 @@ def build_parser() -> argparse.ArgumentParser:
             "--sampler",
             choices=("auto", "random", "priority"),
             default="auto",
-            help="costmap sampler (auto: priority for directional relations and table setting)",
+            help=(
+                "costmap sampler; auto: priority for directional relations and table settings, "
+                "else random"
+            ),
         )
         cmd.set_defaults(handler=handler)
         if name == "resolve":
@@ -294,6 +349,7 @@ def build_parser() -> argparse.ArgumentParser:
     arrange = sub.add_parser(
         "arrange",
         help="place several objects jointly; their designators may refer to each other",
+        formatter_class=_HelpFormatter,
     )
     arrange.add_argument("scene", help="scene JSON file, or 'kitchen' (built-in)")
     arrange.add_argument(
@@ -307,19 +363,32 @@ def build_parser() -> argparse.ArgumentParser:
     ts = sub.add_parser(
         "table-setting",
         help="set a table for N in projection (the thesis scenario) and report every placement",
+        formatter_class=_HelpFormatter,
     )
     ts.add_argument("--scene", help="scene file (default: the built-in kitchen with the PR2)")
     ts.add_argument(
         "--robot",
         choices=("pr2", "tiago"),
-        help="the robot in the built-in kitchen (default pr2; not with --scene)",
+        help="the robot in the built-in kitchen, not with --scene (default: pr2)",
     )
-    ts.add_argument("--sets", type=_positive_int, default=4, help="place settings (1-8)")
+    ts.add_argument(
+        "--sets", type=_positive_int, default=4, help="number of place settings, 1 to 8"
+    )
     ts.add_argument("--seed", type=int, default=0, help="seed of every random choice")
-    ts.add_argument("--sampler", choices=("auto", "random", "priority"), default="auto")
+    ts.add_argument(
+        "--sampler",
+        choices=("auto", "random", "priority"),
+        default="auto",
+        help=(
+            "costmap sampler of every designator; auto: priority for directional relations "
+            "and table settings, else random"
+        ),
+    )
     ts.add_argument("--clutter", type=int, default=0, help="objects put on the table first")
     ts.add_argument("--table", default="kitchen_island_surface", help="the surface to set")
-    ts.add_argument("--counter", default="sink_area_surface", help="where tableware starts")
+    ts.add_argument(
+        "--counter", default="sink_area_surface", help="the surface the tableware starts on"
+    )
     ts.add_argument("--cup", choices=("cup", "mug"), default="cup", help="cups or mugs")
     ts.add_argument("--stop-on-failure", action="store_true", help="stop at the first failure")
     ts.add_argument("--out", help="folder for report.json and the pictures (new or empty)")
@@ -369,10 +438,56 @@ def _run(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
 
 
+def _native_output(quiet: bool) -> contextlib.AbstractContextManager[None]:
+    """Where native output goes while a command runs: nowhere with ``-q``, else stderr.
+
+    pybullet's warnings about a user's own files (a mesh it cannot read well) stay visible by
+    default; only its build banner is dropped (:func:`_import_pybullet_quietly`).
+    """
+    from .outputs import native_output_to_devnull, native_output_to_stderr
+
+    return native_output_to_devnull() if quiet else native_output_to_stderr()
+
+
+def _import_pybullet_quietly() -> None:
+    """Import pybullet with its ``pybullet build time`` banner dropped.
+
+    pybullet's C code prints the banner on stderr when the module is first imported; nothing
+    happens if it is imported already.
+    """
+    if "pybullet" in sys.modules:
+        return
+    from .outputs import native_output_to_devnull
+
+    with native_output_to_devnull(stderr=True), contextlib.suppress(ImportError):
+        importlib.import_module("pybullet")  # a missing pybullet fails where it is used
+
+
+@contextlib.contextmanager
+def _debug_log(verbose: bool) -> Iterator[None]:
+    """With ``-v``: the ``spatial_designators`` logger's records from DEBUG up on stderr.
+
+    Undone at the end (an in-process caller of :func:`main` keeps its logging as it was).
+    """
+    if not verbose:
+        yield
+        return
+    logger = logging.getLogger("spatial_designators")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(LOG_FORMAT))
+    level = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.DEBUG)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+        handler.close()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
-    from .outputs import native_output_to_stderr
-
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "handler", None) is None:
@@ -381,7 +496,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     undo = _interrupt_once()
     try:
         try:
-            with native_output_to_stderr():
+            with _debug_log(args.verbose), _native_output(args.quiet):
+                if not args.verbose:
+                    _import_pybullet_quietly()
                 return _run(args)
         except KeyboardInterrupt as e:
             note = f"; {e}" if isinstance(e, _Interrupted) and str(e) else ""

@@ -11,7 +11,8 @@
   first removes its own earlier files, so the folder holds exactly one run.
 * :func:`deferred_interrupts`: a Ctrl-C (SIGINT) that arrives inside the block is delivered
   when the block ends, so a file and the manifest that lists it are written together.
-* :func:`native_output_to_stderr`: a program's stdout free of what native code prints.
+* :func:`native_output_to_stderr`: a program's stdout free of what native code prints
+  (:func:`native_output_to_devnull`: and that output dropped).
 """
 
 from __future__ import annotations
@@ -65,17 +66,48 @@ def native_output_to_stderr() -> Iterator[None]:
     that captured ``sys.stdout`` already keeps native output out of it). Restored at the end,
     C's buffers flushed first so that nothing native printed meanwhile reaches stdout later.
     """
-    stream = sys.stdout
+    with _native_output_to(discard=False):
+        yield
+
+
+@contextlib.contextmanager
+def native_output_to_devnull(*, stderr: bool = False) -> Iterator[None]:
+    """Like :func:`native_output_to_stderr`, but what native code prints is dropped.
+
+    Descriptor 1 points at :data:`os.devnull` inside the block (pybullet's ``b3Warning`` lines
+    while URDFs load); ``sys.stdout`` still reaches the real stdout. With ``stderr``, descriptor
+    2 too, ``sys.stderr`` then a copy of the real stderr: Python's messages are kept, native
+    ones (pybullet's ``pybullet build time`` banner, printed on stderr when the module is first
+    imported) dropped; meant for short blocks (a fatal native error inside one is not seen).
+    The same conditions (per stream) and restoring as :func:`native_output_to_stderr`; when
+    the null device cannot be opened, native output goes to stderr instead (or stays there).
+    """
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(_native_output_to(discard=True))
+        if stderr:
+            stack.enter_context(_native_output_to(discard=True, fd=2))
+        yield
+
+
+@contextlib.contextmanager
+def _native_output_to(*, discard: bool, fd: int = 1) -> Iterator[None]:
+    """Point descriptor ``fd`` (1 or 2) away, its Python stream at a copy of the real one.
+
+    Descriptor 1 goes to stderr, or to the null device with ``discard``; descriptor 2 only
+    to the null device (``discard`` required).
+    """
+    name = "stdout" if fd == 1 else "stderr"
+    stream = getattr(sys, name)
     try:
-        on_fd_1 = stream.fileno() == 1
+        on_fd = stream.fileno() == fd
     except (AttributeError, OSError, ValueError):
-        on_fd_1 = False
-    if not on_fd_1:
+        on_fd = False
+    if not on_fd:
         yield
         return
     try:
         stream.flush()
-        real = os.dup(1)
+        real = os.dup(fd)
     except (OSError, ValueError):
         yield
         return
@@ -89,22 +121,39 @@ def native_output_to_stderr() -> Iterator[None]:
             closefd=False,
         )
         _flush_c_stdio()
-        os.dup2(2, 1)
+        _point_away(fd, discard)
     except (OSError, ValueError, LookupError):  # no stderr to point at: leave things as they are
         os.close(real)
         yield
         return
-    sys.stdout = copy
+    setattr(sys, name, copy)
     try:
         yield
     finally:
         with deferred_interrupts():
-            sys.stdout = stream
+            setattr(sys, name, stream)
             with contextlib.suppress(OSError, ValueError):
-                copy.close()  # flushes what Python printed to the real stdout
-            _flush_c_stdio()  # C's buffered prints still go to stderr
-            os.dup2(real, 1)
+                copy.close()  # flushes what Python printed to the real stream
+            _flush_c_stdio()  # C's buffered prints still go where they were pointed
+            os.dup2(real, fd)
             os.close(real)
+
+
+def _point_away(fd: int, discard: bool) -> None:
+    """Point ``fd`` at the null device (``discard``, when it opens) or ``1`` at stderr."""
+    if discard:
+        try:
+            null = os.open(os.devnull, os.O_WRONLY)
+        except OSError:
+            pass
+        else:
+            try:
+                os.dup2(null, fd)
+            finally:
+                os.close(null)
+            return
+    if fd == 1:
+        os.dup2(2, 1)
 
 
 def _flush_c_stdio() -> None:

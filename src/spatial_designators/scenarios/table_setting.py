@@ -29,6 +29,7 @@ A failure of one placement is recorded with the designator's diagnostics; the sc
 from __future__ import annotations
 
 import contextlib
+import logging
 import re
 import time
 from collections.abc import Callable, Mapping
@@ -60,6 +61,8 @@ if TYPE_CHECKING:
     from ..world import World
 
 Progress = Callable[[str], None]
+
+_log = logging.getLogger(__name__)
 
 #: Where the PR2 starts in the built-in kitchen: between the island and the sink, facing it.
 DEFAULT_ROBOT_BASE = (0.45, 0.6, 0.0)
@@ -149,6 +152,16 @@ class TableSetting:
             )
         if self.world.robot is not None:
             self._tucked = self.world.joint_positions()
+        _log.debug(
+            "prepared: %d clutter object(s) on %s, %d object(s) staged on %s, %d failure(s)",
+            len(clutter),
+            self.config.table,
+            len(missing),
+            self.config.counter,
+            len(failures),
+        )
+        for failure in failures:
+            _log.info("set-up failed: %s (%s): %s", failure.object, failure.type, failure.message)
         return failures
 
     # --- one placement -----------------------------------------------------------------------
@@ -432,13 +445,29 @@ class TableSetting:
         """
         start = time.perf_counter()
         report = self.report = TableSettingReport(config=self.config, expected=len(self.items))
+        _log.info(
+            "table setting: %d object(s) on %s, seed %s, sampler %s",
+            len(self.items),
+            self.config.table,
+            self.config.seed,
+            self.config.sampler,
+        )
         try:
             self._run(report)
         except KeyboardInterrupt:
             report.seconds = time.perf_counter() - start
+            _log.info("table setting interrupted after %d placement(s)", len(report.placements))
             write_interrupted(self.output, report)
             raise
         report.seconds = time.perf_counter() - start
+        _log.info(
+            "table setting %s: %d of %d placed, %d failure(s), %.1f s",
+            "succeeded" if report.success else "failed",
+            len(report.placements),
+            report.expected,
+            len(report.failures),
+            report.seconds,
+        )
         return report
 
     def _run(self, report: TableSettingReport) -> None:
@@ -487,11 +516,25 @@ class TableSetting:
             )
         )
         if plan.arrangement is None:
+            _log.info(
+                "set of %s: no joint arrangement in %d attempt(s) (%s); laid object by object",
+                group[0].name,
+                plan.attempts,
+                plan.reason or plan.failures[0],
+            )
             self._progress(
                 f"      set of {group[0].name}: no joint arrangement "
                 f"({plan.reason or plan.failures[0]}); laying it object by object"
             )
             return None
+        _log.debug(
+            "set of %s arranged: attempt %d, %d candidate(s), %d backtrack(s), %.1f ms",
+            group[0].name,
+            plan.attempts,
+            plan.candidates,
+            plan.backtracks,
+            1000.0 * plan.seconds,
+        )
         return plan
 
     def _lay(
@@ -514,6 +557,7 @@ class TableSetting:
             report.failures.append(
                 Failure(item.name, item.type, item.designator, "placement", message)
             )
+            _log.info("%s %s", item.name, message)
             self._progress(f"[{index:2}/{total}] {item.name:8} {message}")
             return True
         planned = None
@@ -528,6 +572,7 @@ class TableSetting:
             report.failures.append(
                 Failure(item.name, item.type, item.designator, "placement", str(e))
             )
+            _log.info("%s not placed: %s", item.name, e)
             self._progress(f"[{index:2}/{total}] {item.name:8} FAILED: {e}")
             return not self.config.stop_on_failure
         if plan is not None and (
@@ -537,6 +582,17 @@ class TableSetting:
         report.placements.append(record)
         placed.add(item.name)
         x, y, z = record.placement.pose_in_world.position
+        _log.debug(
+            "%s placed at (%.3f, %.3f, %.3f) on %s by %s: %d candidate(s), %s",
+            item.name,
+            x,
+            y,
+            z,
+            record.placement.support,
+            record.designator,
+            record.candidates,
+            "stable" if record.stable else f"UNSTABLE (moved {record.displacement_m:.3f} m)",
+        )
         self._progress(
             f"[{index:2}/{total}] {item.name:8} at ({x:+.3f}, {y:+.3f}, {z:.3f}) "
             f"{record.candidates:3} candidates {record.ms:6.1f} ms"
