@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
+from . import rounding
 from .designators import Designator, LocationDesignator
 from .designators.description import DescriptionLike, Property
 from .errors import FieldError, InvalidInputError, UnknownNameError
@@ -137,18 +138,38 @@ class Arrangement:
             "success": self.success,
             "placements": {
                 name: {
-                    "position": list(p.pose_in_world.position),
-                    "orientation": list(p.pose_in_world.orientation),
-                    "yaw": p.yaw,
+                    "position": rounding.lengths(p.pose_in_world.position),
+                    "orientation": rounding.quaternion(p.pose_in_world.orientation),
+                    "yaw": rounding.radians(p.yaw),
                     "support": p.support,
                 }
                 for name, p in self.placements.items()
             },
             "candidates": self.candidates,
             "backtracks": self.backtracks,
-            "seconds": self.seconds,
+            "seconds": rounding.seconds(self.seconds),
             "failures": [{"object": f.object, "message": f.message} for f in self.failures],
         }
+
+    def __repr__(self) -> str:
+        """Placed objects or the failure's reason (~80 chars), candidates, backtracks, time."""
+
+        def short(text: str, limit: int = 80) -> str:
+            return text if len(text) <= limit else f"{text[: limit - 4]} ..."
+
+        if self.success:
+            names = short(", ".join(self.placements))
+            what = f"{len(self.placements)} placed ({names})"
+        else:
+            what = f"failed: {short(str(self.reason))!r}"
+            if self.failures:
+                unplaced = ", ".join(dict.fromkeys(f.object for f in self.failures))
+                what += f", unplaced {short(unplaced)}"
+        counts = [
+            f"{n} {noun}{'' if n == 1 else 's'}"
+            for n, noun in ((self.candidates, "candidate"), (self.backtracks, "backtrack"))
+        ]
+        return f"<Arrangement: {what}, {', '.join(counts)}, {self.seconds:.2f} s>"
 
     def apply(self, world: World) -> None:
         """Commit the arrangement: add the new objects at their poses, move the existing ones.

@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import logging
 import time
 import weakref
 from collections.abc import Iterable, Mapping
@@ -21,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from . import rounding
 from .designators import Designator, LocationDesignator, Resolver
 from .designators.description import DescriptionLike
 from .errors import DesignatorResolutionError, InvalidInputError, NoCandidatesError
@@ -39,6 +41,8 @@ if TYPE_CHECKING:
     from .typing import SamplerPolicy
     from .world import World
 
+
+_log = logging.getLogger(__name__)
 
 #: The most solutions :meth:`SpatialReasoner.resolve` returns at once.
 MAX_SOLUTIONS = 10_000
@@ -97,18 +101,35 @@ class Placement:
         ``joint_positions`` maps the robot's URDF joint names (torso and arm) to m / rad.
         """
         out: dict[str, Any] = {
-            "position": list(self.pose_in_world.position),
-            "orientation": list(self.pose_in_world.orientation),
-            "yaw": self.yaw,
+            "position": rounding.lengths(self.pose_in_world.position),
+            "orientation": rounding.quaternion(self.pose_in_world.orientation),
+            "yaw": rounding.radians(self.yaw),
             "support": self.support,
         }
         if self.base is not None:
-            out["base"] = list(self.base)
+            out["base"] = rounding.base_pose(self.base)
         if self.arm is not None:
             out["arm"] = self.arm
         if self.joint_positions is not None:
-            out["joint_positions"] = dict(self.joint_positions)
+            out["joint_positions"] = {
+                name: rounding.radians(v) for name, v in self.joint_positions.items()
+            }
         return out
+
+    def __repr__(self) -> str:
+        """Position (1 mm), yaw (1 mrad), support; base and arm when reach was checked."""
+
+        def mm(v: float) -> str:
+            return f"{round(v, 3) + 0.0:.3f}"  # + 0.0: no "-0.000"
+
+        x, y, z = self.pose_in_world.position
+        text = f"<Placement: ({mm(x)}, {mm(y)}, {mm(z)}) m, yaw {mm(self.yaw)} rad"
+        text += f", on {self.support}" if self.support is not None else ", no support"
+        if self.base is not None:
+            text += f", base ({', '.join(mm(v) for v in self.base)})"
+        if self.arm is not None:
+            text += f", arm {self.arm}"
+        return text + ">"
 
 
 @dataclass(frozen=True)
@@ -136,8 +157,27 @@ class Resolution:
             "solutions": [s.to_json() for s in self.solutions],
             "candidates": self.candidates,
             "rejections": dict(self.rejections),
-            "seconds": self.seconds,
+            "seconds": rounding.seconds(self.seconds),
         }
+
+    def __repr__(self) -> str:
+        """Designator text (~80 chars), solution and candidate counts, the first solution."""
+
+        def mm(v: float) -> str:
+            return f"{round(v, 3) + 0.0:.3f}"  # + 0.0: no "-0.000"
+
+        text = self.designator.description_text()
+        if len(text) > 80:
+            text = f"{text[:76]} ..."
+        n = len(self.solutions)
+        out = f"<Resolution: {text!r}, {n} solution{'' if n == 1 else 's'}"
+        out += f", {self.candidates} candidate{'' if self.candidates == 1 else 's'}"
+        if self.solutions:
+            first = self.solutions[0]
+            x, y, z = first.pose_in_world.position
+            out += f", first ({mm(x)}, {mm(y)}, {mm(z)}) m, yaw {mm(first.yaw)} rad"
+            out += f", on {first.support}" if first.support is not None else ", no support"
+        return out + ">"
 
 
 class SpatialReasoner:
@@ -242,6 +282,14 @@ class SpatialReasoner:
         for plugin in chosen:
             plugin.install(ctx)
 
+    def __repr__(self) -> str:
+        """The world's summary, the sampler policy, the relations and plug-ins."""
+        relations = sum(1 for _ in self.context.relations)
+        return (
+            f"<SpatialReasoner: {self.world!r}, sampler {self.resolver.costmaps.sampler}, "
+            f"{relations} relations, plugins {list(self.plugins)}>"
+        )
+
     @property
     def robot(self) -> Any:
         """The ``"robot"`` plug-in (robot designators, reachability), or None."""
@@ -337,9 +385,22 @@ class SpatialReasoner:
             if seed is not None:
                 self.resolver.rng = np.random.default_rng(seed)
             try:
-                return self._resolve(description, n)
+                result = self._resolve(description, n)
+            except DesignatorResolutionError as e:
+                _log.debug("resolve: %s", e)
+                raise
             finally:
                 self.resolver.rng = shared
+        if _log.isEnabledFor(logging.DEBUG):
+            _log.debug(
+                "resolved %s: %d solution(s) of %d, %d candidate(s), %.1f ms",
+                result.designator.description_text(),
+                len(result.solutions),
+                n,
+                result.candidates,
+                1000.0 * result.seconds,
+            )
+        return result
 
     def _resolve(self, description: DescriptionLike | LocationDesignator, n: int) -> Resolution:
         start = time.perf_counter()
@@ -437,10 +498,12 @@ class SpatialReasoner:
             with self.world.lock:
                 cm = self.resolver.costmaps.computed_costmap(designator)
         except NoCandidatesError as e:
+            _log.debug("costmap of %s: none (%s)", designator.description_text(), e)
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap", notes=[str(e)]
             ) from e
         if cm is None:
+            _log.debug("costmap of %s: no costmap rule applies", designator.description_text())
             raise DesignatorResolutionError(
                 designator.description_text(), 0, {}, "no costmap rule applies"
             )

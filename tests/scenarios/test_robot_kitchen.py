@@ -112,7 +112,8 @@ def test_reach_a_plate_on_the_island_from_its_side(world, reasoner):
         target = grasp_pose(plate, shoulder).tool_pose_in_world
         _assert_tool_reaches(world, kin, placement, target, allowed=("plate-1",))
         assert placement.to_json()["arm"] in ("left", "right")
-        assert placement.to_json()["base"] == list(placement.base)
+        bx, by, byaw = placement.to_json()["base"]  # written rounded: 0.1 mm, 1e-6 rad
+        assert abs(bx - x) <= 5e-5 and abs(by - y) <= 5e-5 and abs(byaw - yaw) <= 5e-7
 
 
 def test_reach_a_cup_with_a_side_grasp_and_a_given_arm(world, reasoner):

@@ -113,8 +113,17 @@ class Designator:
         return format_description(self._properties)
 
     def __repr__(self) -> str:
+        """Class (and kind, unless the class name says it), description (~80 chars), state.
+
+        ``<LocationDesignator: '((left-of plate-1) (for fork-1))', unresolved>``.
+        """
+        name = type(self).__name__
+        label = name if name.lower() == f"{self.kind}designator" else f"{name} ({self.kind})"
+        text = self.description_text()
+        if len(text) > 80:
+            text = f"{text[:76]} ..."
         state = "resolved" if self._solution is not _UNSET else "unresolved"
-        return f"{type(self).__name__}({self.description_text()!r}, {state})"
+        return f"<{label}: {text!r}, {state}>"
 
     # --- resolution --------------------------------------------------------------------------
 

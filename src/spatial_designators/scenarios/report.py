@@ -36,6 +36,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .. import rounding
+
 if TYPE_CHECKING:
     from ..reasoner import Placement
     from .items import TableSettingConfig
@@ -79,17 +81,17 @@ class PlacementRecord:
             "object": self.object,
             "type": self.type,
             "designator": self.designator,
-            "position": list(p.pose_in_world.position),
-            "orientation": list(p.pose_in_world.orientation),
-            "yaw": p.yaw,
+            "position": rounding.lengths(p.pose_in_world.position),
+            "orientation": rounding.quaternion(p.pose_in_world.orientation),
+            "yaw": rounding.radians(p.yaw),
             "support": p.support,
-            "base": None if p.base is None else list(p.base),
+            "base": None if p.base is None else rounding.base_pose(p.base),
             "arm": p.arm,
             "candidates": self.candidates,
             "rejections": dict(self.rejections),
-            "ms": self.ms,
-            "resolution_ms": self.resolution_ms,
-            "displacement_m": self.displacement_m,
+            "ms": rounding.ms(self.ms),
+            "resolution_ms": rounding.ms(self.resolution_ms),
+            "displacement_m": rounding.metres(self.displacement_m),
             "stable": self.stable,
         }
 
@@ -149,7 +151,7 @@ class SetRecord:
             "designators": dict(self.designators),
             "candidates": self.candidates,
             "backtracks": self.backtracks,
-            "ms": self.ms,
+            "ms": rounding.ms(self.ms),
             "failures": list(self.failures),
             "attempts": self.attempts,
         }
@@ -204,15 +206,15 @@ class TableSettingReport:
         """The content of report.json."""
         return {
             "success": self.success,
-            "seconds": self.seconds,
-            "resolution_s": self.resolution_s,
+            "seconds": rounding.seconds(self.seconds),
+            "resolution_s": rounding.seconds(self.resolution_s),
             "sets": self.config.sets,
             "expected": self.expected,
             "seed": self.config.seed,
             "placements": [p.to_json() for p in self.placements],
             "failures": [f.to_json() for f in self.failures],
             "arrangements": [s.to_json() for s in self.arrangements],
-            "arrangement_s": self.arrangement_s,
+            "arrangement_s": rounding.seconds(self.arrangement_s),
             "interrupted": self.interrupted,
             "files": list(self.files),
         }

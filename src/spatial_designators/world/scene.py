@@ -53,6 +53,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from .. import rounding
 from ..errors import ModelLoadError, SceneFileError, SpatialDesignatorError, UnknownNameError
 from .geometry import MAX_MODEL_LENGTH_M
 from .scene_json import MAX_NESTING as MAX_NESTING
@@ -359,10 +360,6 @@ def check_overlaps(world: World, tolerance_m: float = OVERLAP_TOLERANCE_M) -> No
             )
 
 
-def _r(value: float) -> float:
-    return round(float(value), 9) + 0.0  # drop float noise and negative zeros
-
-
 def scene_summary(world: World) -> dict[str, Any]:
     """Describe the world's surfaces, objects and robot as JSON-ready data.
 
@@ -376,23 +373,24 @@ def scene_summary(world: World) -> dict[str, Any]:
     ``"mesh"``; ``vertex_count`` counts the vertices of all rings; ``area`` is in m^2 (holes
     excluded); ``height`` is the top's z (m); ``level`` is 0 for the lowest surface under the same
     footprint, 1 for the next up; ``outline`` and ``holes`` are the region's rings, each
-    ``[[x, y], ...]`` counter-clockwise for an outline (several for a region in parts). Values are
-    rounded to 1e-9.
+    ``[[x, y], ...]`` counter-clockwise for an outline (several for a region in parts). Lengths
+    are rounded to 0.1 mm, angles and quaternions to 1e-6, areas to 1e-8 m^2
+    (:mod:`spatial_designators.rounding`).
     """
     surfaces = [
         {
             "name": s.name,
-            "center": [_r(v) for v in s.center_xy_in_world],
-            "yaw": _r(s.yaw_rad),
-            "size": [_r(v) for v in s.size_xy_m],
-            "top_z": _r(s.top_z_m),
+            "center": rounding.lengths(s.center_xy_in_world),
+            "yaw": rounding.radians(s.yaw_rad),
+            "size": rounding.lengths(s.size_xy_m),
+            "top_z": rounding.metres(s.top_z_m),
             "shape": s.shape,
             "vertex_count": s.region.vertex_count,
-            "area": _r(s.region.area_m2),
-            "height": _r(s.top_z_m),
+            "area": round(s.region.area_m2, 8) + 0.0,
+            "height": rounding.metres(s.top_z_m),
             "level": s.level,
-            "outline": [[[_r(v) for v in p] for p in ring] for ring in s.region.exteriors_xy()],
-            "holes": [[[_r(v) for v in p] for p in ring] for ring in s.region.holes_xy()],
+            "outline": [[rounding.lengths(p) for p in ring] for ring in s.region.exteriors_xy()],
+            "holes": [[rounding.lengths(p) for p in ring] for ring in s.region.holes_xy()],
         }
         for s in world.surfaces.values()
     ]
@@ -403,16 +401,16 @@ def scene_summary(world: World) -> dict[str, Any]:
             {
                 "name": name,
                 "type": o.type,
-                "position": [_r(v) for v in o.pose_in_world.position],
-                "orientation": [_r(v) for v in o.pose_in_world.orientation],
-                "yaw": _r(o.pose_in_world.yaw),
+                "position": rounding.lengths(o.pose_in_world.position),
+                "orientation": rounding.quaternion(o.pose_in_world.orientation),
+                "yaw": rounding.radians(o.pose_in_world.yaw),
                 "aabb": [
-                    [_r(v) for v in o.aabb_in_world.min_m],
-                    [_r(v) for v in o.aabb_in_world.max_m],
+                    rounding.lengths(o.aabb_in_world.min_m),
+                    rounding.lengths(o.aabb_in_world.max_m),
                 ],
             }
         )
     robot = None
     if world.robot is not None:
-        robot = {"type": world.robot.type, "base": [_r(v) for v in world.robot_base]}
+        robot = {"type": world.robot.type, "base": rounding.base_pose(world.robot_base)}
     return {"surfaces": surfaces, "objects": objects, "robot": robot}

@@ -127,6 +127,23 @@ class World:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    def __repr__(self) -> str:
+        """Summarise the world from its bookkeeping (no pybullet query); holds :attr:`lock`."""
+        if getattr(self, "_client", None) is None:  # __init__ failed before the client
+            return "<World: not started>"
+        with self.lock:
+            if self.closed:
+                return "<World: closed>"
+            robot = self.robot
+            counts = [
+                f"{n} {what}{'' if n == 1 else 's'}"
+                for n, what in ((len(self.surfaces), "surface"), (len(self.object_names), "object"))
+            ]
+            return (
+                f"<World: environments {list(self.environments)}, {', '.join(counts)}, "
+                f"{'no robot' if robot is None else f'robot {robot.name}'}>"
+            )
+
     # --- environments and surfaces (environments.py) ---------------------------------------
     def add_environment(
         self,
