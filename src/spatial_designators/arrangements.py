@@ -24,6 +24,7 @@ The world is unchanged until :meth:`Arrangement.apply` (or :meth:`World.apply
 from __future__ import annotations
 
 import time
+import weakref
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -126,6 +127,8 @@ class Arrangement:
     failures: tuple[Failure, ...] = ()
     types: Mapping[str, str] = field(default_factory=dict)
     reason: str | None = None
+    # the world arranged in, weakly (for _repr_png_'s top view); None: drawn without one
+    _world: weakref.ref[World] | None = field(default=None, kw_only=True, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "placements", MappingProxyType(dict(self.placements)))
@@ -170,6 +173,34 @@ class Arrangement:
             for n, noun in ((self.candidates, "candidate"), (self.backtracks, "backtrack"))
         ]
         return f"<Arrangement: {what}, {', '.join(counts)}, {self.seconds:.2f} s>"
+
+    def _repr_png_(self) -> bytes | None:
+        """A PNG figure for Jupyter; None when the world is closed or nothing was placed.
+
+        The top view of the supports, every placed pose labelled by its object's name
+        (:func:`~spatial_designators.scenarios.figures.figure`); the world is not changed.
+        """
+        import contextlib
+
+        from .errors import SpatialDesignatorError
+        from .scenarios import figures
+
+        world = None if self._world is None else self._world()
+        if not self.placements or (self._world is not None and (world is None or world.closed)):
+            return None
+        names = list(self.placements)
+        caption = "arrangement: " + ", ".join(f"{n} ({self.types.get(n, '?')})" for n in names)
+        with contextlib.nullcontext() if world is None else world.lock:
+            try:
+                image = figures.figure(
+                    world,
+                    poses=[p.pose_in_world for p in self.placements.values()],
+                    labels=names,
+                    caption=caption,
+                )
+                return figures.png_bytes(image)
+            except SpatialDesignatorError:
+                return None
 
     def apply(self, world: World) -> None:
         """Commit the arrangement: add the new objects at their poses, move the existing ones.
@@ -301,6 +332,7 @@ def arrange(
         failures=() if success else search.diagnosis(),
         types={i.name: i.type for i in items},
         reason=None if success else search.reason,
+        _world=weakref.ref(world),
     )
 
 

@@ -149,6 +149,8 @@ class Resolution:
     candidates: int
     rejections: dict[str, int] = field(default_factory=dict)
     seconds: float = 0.0
+    # the world resolved in, weakly (for _repr_png_'s top view); None: drawn without one
+    _world: weakref.ref[World] | None = field(default=None, kw_only=True, repr=False, compare=False)
 
     def to_json(self) -> dict[str, Any]:
         """The JSON shape of ``spatial-designators resolve --json``."""
@@ -178,6 +180,39 @@ class Resolution:
             out += f", first ({mm(x)}, {mm(y)}, {mm(z)}) m, yaw {mm(first.yaw)} rad"
             out += f", on {first.support}" if first.support is not None else ", no support"
         return out + ">"
+
+    def _repr_png_(self) -> bytes | None:
+        """A PNG figure for Jupyter; None when the world is closed or nothing can be drawn.
+
+        The top view of the solutions' support, the designator's merged costmap, every
+        solution's pose numbered in chain order, the designator as caption
+        (:func:`~spatial_designators.scenarios.figures.figure`); the world is not changed.
+        """
+        import contextlib
+
+        from .errors import SpatialDesignatorError
+        from .scenarios import figures
+
+        world = None if self._world is None else self._world()
+        if self._world is not None and (world is None or world.closed):
+            return None
+        resolver = self.designator.resolver
+        with contextlib.nullcontext() if world is None else world.lock:
+            try:
+                costmaps = None if resolver is None else resolver.costmaps
+                cm = None if costmaps is None else costmaps.computed_costmap(self.designator)
+            except SpatialDesignatorError:
+                cm = None  # the poses are still worth drawing
+            try:
+                image = figures.figure(
+                    world,
+                    costmap=cm,
+                    poses=[s.pose_in_world for s in self.solutions],
+                    caption=self.designator.description_text(),
+                )
+                return figures.png_bytes(image)
+            except SpatialDesignatorError:
+                return None
 
 
 class SpatialReasoner:
@@ -428,6 +463,7 @@ class SpatialReasoner:
             stats.candidates if stats else 0,
             dict(stats.rejections) if stats else {},
             time.perf_counter() - start,
+            _world=weakref.ref(self.world),
         )
 
     def arrange(

@@ -258,12 +258,16 @@ class LocationCostmap:
         )
 
     def _repr_png_(self) -> bytes | None:
-        """PNG heat map for Jupyter; None when the matrix cannot be computed or drawn."""
+        """A PNG figure for Jupyter; None when the matrix cannot be computed or drawn.
+
+        The window plus a tenth of its longer side, with axes in metres and a colour bar
+        (:func:`~spatial_designators.scenarios.figures.figure`, no world: no top view).
+        """
         from ..errors import SpatialDesignatorError
-        from .render import render_png
+        from ..scenarios.figures import figure, png_bytes
 
         try:
-            return render_png(self)
+            return png_bytes(figure(None, costmap=self, caption=self.name))
         except (SpatialDesignatorError, ImportError):
             return None
 

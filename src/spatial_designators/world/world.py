@@ -144,6 +144,25 @@ class World:
                 f"{'no robot' if robot is None else f'robot {robot.name}'}>"
             )
 
+    def _repr_png_(self) -> bytes | None:
+        """A PNG top view of the whole scene for Jupyter; None when closed or empty.
+
+        Every surface, object and the robot, with axes in metres and the summary as caption
+        (:func:`~spatial_designators.scenarios.figures.figure`); the world is not changed.
+        """
+        if getattr(self, "_client", None) is None:  # __init__ failed before the client
+            return None
+        from ..errors import SpatialDesignatorError
+        from ..scenarios import figures  # not at module level: world/ never imports scenarios/
+
+        with self.lock:
+            if self.closed:
+                return None
+            try:
+                return figures.png_bytes(figures.figure(self, caption=repr(self)))
+            except SpatialDesignatorError:
+                return None
+
     # --- environments and surfaces (environments.py) ---------------------------------------
     def add_environment(
         self,
