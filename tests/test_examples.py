@@ -39,3 +39,16 @@ def test_notebook_runs():
     outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     assert any("image/png" in o.get("data", {}) for o in outputs)
+
+
+def test_the_notebook_is_committed_with_its_pictures():
+    """Browsing the repository shows the notebook's figures (it is saved executed)."""
+    nbformat = pytest.importorskip("nbformat")
+    path = Path(__file__).resolve().parents[1] / "examples" / "table_setting.ipynb"
+    notebook = nbformat.read(path, as_version=4)
+    code = [cell for cell in notebook.cells if cell.cell_type == "code"]
+    assert all(cell.execution_count is not None for cell in code)
+    pictures = [o for cell in code for o in cell.outputs if "image/png" in o.get("data", {})]
+    assert len(pictures) >= 4
+    text = "".join(o.get("text", "") for cell in code for o in cell.outputs)
+    assert "b3Warning" not in text  # pybullet's URDF warnings are kept out of the notebook

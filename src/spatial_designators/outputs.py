@@ -79,8 +79,10 @@ def native_output_to_devnull(*, stderr: bool = False) -> Iterator[None]:
     2 too, ``sys.stderr`` then a copy of the real stderr: Python's messages are kept, native
     ones (pybullet's ``pybullet build time`` banner, printed on stderr when the module is first
     imported) dropped; meant for short blocks (a fatal native error inside one is not seen).
-    The same conditions (per stream) and restoring as :func:`native_output_to_stderr`; when
-    the null device cannot be opened, native output goes to stderr instead (or stays there).
+    Restored as :func:`native_output_to_stderr` restores. When ``sys.stdout`` (``sys.stderr``)
+    is not on its descriptor (a Jupyter kernel's streams), the descriptor still points at the
+    null device and the Python stream is left alone. When the null device cannot be opened,
+    native output goes to stderr instead (or stays where it was).
     """
     with contextlib.ExitStack() as stack:
         stack.enter_context(_native_output_to(discard=True))
@@ -103,7 +105,11 @@ def _native_output_to(*, discard: bool, fd: int = 1) -> Iterator[None]:
     except (AttributeError, OSError, ValueError):
         on_fd = False
     if not on_fd:
-        yield
+        if discard:  # e.g. a Jupyter kernel: Python's stream is not the descriptor
+            with _descriptor_to_null(fd):
+                yield
+        else:
+            yield
         return
     try:
         stream.flush()
@@ -135,6 +141,30 @@ def _native_output_to(*, discard: bool, fd: int = 1) -> Iterator[None]:
             with contextlib.suppress(OSError, ValueError):
                 copy.close()  # flushes what Python printed to the real stream
             _flush_c_stdio()  # C's buffered prints still go where they were pointed
+            os.dup2(real, fd)
+            os.close(real)
+
+
+@contextlib.contextmanager
+def _descriptor_to_null(fd: int) -> Iterator[None]:
+    """Point descriptor ``fd`` at the null device for the block (Python's streams untouched)."""
+    try:
+        real = os.dup(fd)
+    except OSError:
+        yield
+        return
+    try:
+        _flush_c_stdio()
+        _point_away(fd, discard=True)
+    except OSError:
+        os.close(real)
+        yield
+        return
+    try:
+        yield
+    finally:
+        with deferred_interrupts():
+            _flush_c_stdio()
             os.dup2(real, fd)
             os.close(real)
 

@@ -283,3 +283,23 @@ def test_an_interrupt_while_writing_keeps_file_and_manifest_together(tmp_path, m
         out.write_bytes("picture.png", b"png")
     assert set(os.listdir(tmp_path)) == {MANIFEST_NAME, "report.json", "picture.png"}
     assert manifest(tmp_path) == ["report.json", "picture.png"]
+
+
+def test_native_output_is_dropped_when_python_stdout_is_not_descriptor_1(capfd, monkeypatch):
+    """A Jupyter kernel's sys.stdout is no descriptor: native writes to 1 are still dropped."""
+    import io
+    import os
+
+    from spatial_designators.outputs import native_output_to_devnull
+
+    python_side = io.StringIO()
+    monkeypatch.setattr("sys.stdout", python_side)
+    with native_output_to_devnull():
+        os.write(1, b"native line\n")
+        print("python line")
+    os.write(1, b"after the block\n")
+    monkeypatch.undo()
+    out = capfd.readouterr().out
+    assert "native line" not in out
+    assert "after the block" in out
+    assert python_side.getvalue() == "python line\n"
