@@ -23,6 +23,7 @@ The world is unchanged until :meth:`Arrangement.apply` (or :meth:`World.apply
 
 from __future__ import annotations
 
+import logging
 import time
 import weakref
 from collections.abc import Iterator, Mapping
@@ -182,7 +183,6 @@ class Arrangement:
         """
         import contextlib
 
-        from .errors import SpatialDesignatorError
         from .scenarios import figures
 
         world = None if self._world is None else self._world()
@@ -199,7 +199,8 @@ class Arrangement:
                     caption=caption,
                 )
                 return figures.png_bytes(image)
-            except SpatialDesignatorError:
+            except Exception:  # a display hook never raises; logged at DEBUG
+                logging.getLogger(__name__).debug("no figure", exc_info=True)
                 return None
 
     def apply(self, world: World) -> None:

@@ -22,7 +22,8 @@ import json
 import os
 import secrets
 import sys
-from collections.abc import Iterable, Iterator, Sequence
+import threading
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -61,10 +62,12 @@ def native_output_to_stderr() -> Iterator[None]:
     For a program (the command line, a script printing JSON) that must keep what native code
     (pybullet's warnings) prints off its standard output: inside the block, Python's prints
     reach the real stdout, C's go to stderr; nothing is lost, other threads' included. It
-    changes the whole process, so a program uses it once, around its main work; the library
-    itself never redirects anything. Only when ``sys.stdout`` writes to descriptor 1 (a caller
-    that captured ``sys.stdout`` already keeps native output out of it). Restored at the end,
-    C's buffers flushed first so that nothing native printed meanwhile reaches stdout later.
+    changes the whole process, so a program uses it around its main work; the library itself
+    never redirects anything. Thread-safe: blocks that overlap (nested, or in other threads)
+    share the first one's redirection and the last one to end restores it. Only when
+    ``sys.stdout`` writes to descriptor 1 (a caller that captured ``sys.stdout`` already keeps
+    native output out of it). Restored at the end, C's buffers flushed first so that nothing
+    native printed meanwhile reaches stdout later.
     """
     with _native_output_to(discard=False):
         yield
@@ -91,13 +94,41 @@ def native_output_to_devnull(*, stderr: bool = False) -> Iterator[None]:
         yield
 
 
+#: File descriptors are the process's, not a thread's: one lock and one count per descriptor
+#: make overlapping blocks (other threads, nesting) share the outermost redirection, which the
+#: last block to end restores (restoring per block could leave 1 on /dev/null for good).
+_REDIRECT_LOCK = threading.Lock()
+_REDIRECTS: dict[int, list[Any]] = {}  # fd -> [open blocks, restore callable or None]
+
+
 @contextlib.contextmanager
 def _native_output_to(*, discard: bool, fd: int = 1) -> Iterator[None]:
     """Point descriptor ``fd`` (1 or 2) away, its Python stream at a copy of the real one.
 
     Descriptor 1 goes to stderr, or to the null device with ``discard``; descriptor 2 only
-    to the null device (``discard`` required).
+    to the null device (``discard`` required). Blocks that overlap (nested, or in other
+    threads) share the first one's redirection; the last one to end restores it.
     """
+    with _REDIRECT_LOCK:
+        entry = _REDIRECTS.get(fd)
+        if entry is None:
+            with deferred_interrupts():  # a Ctrl-C cannot leave it half done
+                entry = _REDIRECTS[fd] = [0, _redirect(fd, discard)]
+        entry[0] += 1
+    try:
+        yield
+    finally:
+        with _REDIRECT_LOCK:
+            entry[0] -= 1
+            if entry[0] == 0:
+                del _REDIRECTS[fd]
+                if entry[1] is not None:
+                    with deferred_interrupts():
+                        entry[1]()
+
+
+def _redirect(fd: int, discard: bool) -> Callable[[], None] | None:
+    """Redirect descriptor ``fd`` now; return what restores it (None: nothing was changed)."""
     name = "stdout" if fd == 1 else "stderr"
     stream = getattr(sys, name)
     try:
@@ -105,20 +136,15 @@ def _native_output_to(*, discard: bool, fd: int = 1) -> Iterator[None]:
     except (AttributeError, OSError, ValueError):
         on_fd = False
     if not on_fd:
-        if discard:  # e.g. a Jupyter kernel: Python's stream is not the descriptor
-            with _descriptor_to_null(fd):
-                yield
-        else:
-            yield
-        return
+        # e.g. a Jupyter kernel: Python's stream is not the descriptor; only drop native output
+        return _descriptor_to_null(fd) if discard else None
     try:
         stream.flush()
         real = os.dup(fd)
     except (OSError, ValueError):
-        yield
-        return
+        return None
     try:
-        copy = open(  # noqa: SIM115 - closed in the finally below
+        copy = open(  # noqa: SIM115 - closed by the restore below
             real,
             "w",
             encoding=getattr(stream, "encoding", None),
@@ -130,43 +156,39 @@ def _native_output_to(*, discard: bool, fd: int = 1) -> Iterator[None]:
         _point_away(fd, discard)
     except (OSError, ValueError, LookupError):  # no stderr to point at: leave things as they are
         os.close(real)
-        yield
-        return
+        return None
     setattr(sys, name, copy)
-    try:
-        yield
-    finally:
-        with deferred_interrupts():
-            setattr(sys, name, stream)
-            with contextlib.suppress(OSError, ValueError):
-                copy.close()  # flushes what Python printed to the real stream
-            _flush_c_stdio()  # C's buffered prints still go where they were pointed
-            os.dup2(real, fd)
-            os.close(real)
+
+    def restore() -> None:
+        setattr(sys, name, stream)
+        with contextlib.suppress(OSError, ValueError):
+            copy.close()  # flushes what Python printed to the real stream
+        _flush_c_stdio()  # C's buffered prints still go where they were pointed
+        os.dup2(real, fd)
+        os.close(real)
+
+    return restore
 
 
-@contextlib.contextmanager
-def _descriptor_to_null(fd: int) -> Iterator[None]:
-    """Point descriptor ``fd`` at the null device for the block (Python's streams untouched)."""
+def _descriptor_to_null(fd: int) -> Callable[[], None] | None:
+    """Point descriptor ``fd`` at the null device (Python's streams untouched); the restore."""
     try:
         real = os.dup(fd)
     except OSError:
-        yield
-        return
+        return None
     try:
         _flush_c_stdio()
         _point_away(fd, discard=True)
     except OSError:
         os.close(real)
-        yield
-        return
-    try:
-        yield
-    finally:
-        with deferred_interrupts():
-            _flush_c_stdio()
-            os.dup2(real, fd)
-            os.close(real)
+        return None
+
+    def restore() -> None:
+        _flush_c_stdio()
+        os.dup2(real, fd)
+        os.close(real)
+
+    return restore
 
 
 def _point_away(fd: int, discard: bool) -> None:

@@ -55,22 +55,31 @@ def pytest_configure(config: pytest.Config) -> None:
     )
 
 
-def _marker(request: pytest.FixtureRequest) -> pytest.Mark | None:
-    """The test's ``sd_scene`` marker (the closest one), checked; None without one."""
-    mark = request.node.get_closest_marker(MARKER)
-    if mark is None:
-        return None
-    if len(mark.args) > 1:
-        raise TypeError(
-            f"@pytest.mark.{MARKER} takes one scene (a dict or a path), got {len(mark.args)}"
-        )
-    unknown = sorted(set(mark.kwargs) - set(_MARKER_KEYWORDS))
-    if unknown:
-        raise TypeError(
-            f"@pytest.mark.{MARKER}: unknown keyword(s) {', '.join(unknown)}; "
-            f"known: {', '.join(_MARKER_KEYWORDS)}"
-        )
-    return mark
+def _markers(request: pytest.FixtureRequest) -> list[pytest.Mark]:
+    """The test's ``sd_scene`` markers, closest first (method, class, module), checked."""
+    marks = list(request.node.iter_markers(MARKER))
+    for mark in marks:
+        if len(mark.args) > 1:
+            raise TypeError(
+                f"@pytest.mark.{MARKER} takes one scene (a dict or a path), got {len(mark.args)}"
+            )
+        unknown = sorted(set(mark.kwargs) - set(_MARKER_KEYWORDS))
+        if unknown:
+            raise TypeError(
+                f"@pytest.mark.{MARKER}: unknown keyword(s) {', '.join(unknown)}; "
+                f"known: {', '.join(_MARKER_KEYWORDS)}"
+            )
+    return marks
+
+
+def _marked_scene(request: pytest.FixtureRequest) -> object | None:
+    """The scene of the closest marker that gives one (a seed-only marker keeps the outer's)."""
+    return next((m.args[0] for m in _markers(request) if m.args), None)
+
+
+def _marked_seed(request: pytest.FixtureRequest) -> Any:
+    """The seed of the closest marker that gives one, else 0."""
+    return next((m.kwargs["seed"] for m in _markers(request) if "seed" in m.kwargs), 0)
 
 
 def _test_dir(request: pytest.FixtureRequest) -> Path:
@@ -105,10 +114,10 @@ def sd_world(request: pytest.FixtureRequest, sd_scene: object) -> Iterator[World
     """
     from .world import load_scene
 
-    mark = _marker(request)
+    marked = _marked_scene(request)
     base = _test_dir(request)
-    if mark is not None and mark.args:
-        source = _scene_source(mark.args[0], base, f"@pytest.mark.{MARKER}")
+    if marked is not None:
+        source = _scene_source(marked, base, f"@pytest.mark.{MARKER}")
     else:
         source = _scene_source(sd_scene, base, "the sd_scene fixture")
     # a dict's relative paths (environment URDFs, meshes) are the test file's, as a file's own
@@ -125,9 +134,7 @@ def sd_reasoner(request: pytest.FixtureRequest, sd_world: World) -> SpatialReaso
     """A reasoner of ``sd_world``, seed 0 or the ``seed=`` of the test's ``sd_scene`` marker."""
     from .reasoner import SpatialReasoner
 
-    mark = _marker(request)
-    seed = mark.kwargs.get("seed", 0) if mark is not None else 0
-    return SpatialReasoner(sd_world, seed=seed)
+    return SpatialReasoner(sd_world, seed=_marked_seed(request))
 
 
 def _relation_key(name: object) -> str:

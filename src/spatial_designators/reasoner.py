@@ -190,7 +190,6 @@ class Resolution:
         """
         import contextlib
 
-        from .errors import SpatialDesignatorError
         from .scenarios import figures
 
         world = None if self._world is None else self._world()
@@ -201,7 +200,8 @@ class Resolution:
             try:
                 costmaps = None if resolver is None else resolver.costmaps
                 cm = None if costmaps is None else costmaps.computed_costmap(self.designator)
-            except SpatialDesignatorError:
+            except Exception:  # a display hook never raises; logged at DEBUG
+                logging.getLogger(__name__).debug("no figure", exc_info=True)
                 cm = None  # the poses are still worth drawing
             try:
                 image = figures.figure(
@@ -211,7 +211,8 @@ class Resolution:
                     caption=self.designator.description_text(),
                 )
                 return figures.png_bytes(image)
-            except SpatialDesignatorError:
+            except Exception:  # a display hook never raises; logged at DEBUG
+                logging.getLogger(__name__).debug("no figure", exc_info=True)
                 return None
 
 

@@ -10,7 +10,8 @@ figure exact for its use and readable:
 * durations: 1 microsecond (s to 6 decimals, ms to 3).
 
 Negative zeros become 0.0. The in-memory results keep full precision: only their JSON forms
-round.
+round. So a written yaw near +-pi may read +-3.141593 (1e-7 outside [-pi, pi]) and a written
+quaternion's norm may differ from 1 by about 1e-6: normalise before using one as exact.
 """
 
 from __future__ import annotations

@@ -303,3 +303,35 @@ def test_native_output_is_dropped_when_python_stdout_is_not_descriptor_1(capfd, 
     assert "native line" not in out
     assert "after the block" in out
     assert python_side.getvalue() == "python line\n"
+
+
+def test_overlapping_blocks_in_threads_restore_descriptor_1():
+    """A enters, B enters, A leaves, B leaves: descriptor 1 is the real one again (a review
+    found it left on /dev/null when each block restored what it had saved)."""
+    import os
+    import threading
+
+    from spatial_designators.outputs import native_output_to_devnull
+
+    before = os.fstat(1)
+    a_in, b_in, a_out = threading.Event(), threading.Event(), threading.Event()
+
+    def a() -> None:
+        with native_output_to_devnull():
+            a_in.set()
+            b_in.wait(5)
+        a_out.set()
+
+    def b() -> None:
+        a_in.wait(5)
+        with native_output_to_devnull():
+            b_in.set()
+            a_out.wait(5)
+
+    threads = [threading.Thread(target=a), threading.Thread(target=b)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(10)
+    after = os.fstat(1)
+    assert (after.st_dev, after.st_ino) == (before.st_dev, before.st_ino)

@@ -25,6 +25,8 @@ PLATE_SCENE = {
 }
 FORK = "((left-of plate-1) (near plate-1) (for fork-1))"
 
+PLUGIN = "spatial_designators.pytest_plugin"
+
 
 def _plugin_args() -> list[str]:
     """``-p spatial_designators.pytest_plugin`` unless the entry point loads it already.
@@ -32,7 +34,7 @@ def _plugin_args() -> list[str]:
     Naming it as well would register the module twice (pytest refuses that).
     """
     autoload = not os.environ.get("PYTEST_DISABLE_PLUGIN_AUTOLOAD")
-    installed = any(ep.name == "spatial_designators" for ep in entry_points(group="pytest11"))
+    installed = any(ep.name == PLUGIN for ep in entry_points(group="pytest11"))
     return [] if autoload and installed else ["-p", "spatial_designators.pytest_plugin"]
 
 
@@ -122,7 +124,9 @@ def test_assert_relations_rejects_another_worlds_reasoner(plate_and_fork):
 
 def test_entry_point_is_registered():
     names = {ep.name: ep.value for ep in entry_points(group="pytest11")}
-    assert names.get("spatial_designators") == "spatial_designators.pytest_plugin"
+    # named as the module: `-p spatial_designators.pytest_plugin` or pytest_plugins = [...]
+    # then find it loaded already (another name made pytest refuse it as registered twice)
+    assert names.get(PLUGIN) == PLUGIN
 
 
 def test_importing_the_plugin_imports_no_world():
@@ -353,3 +357,33 @@ def test_world_is_closed_after_the_test(pytester):
         "no:randomly",
     )
     result.assert_outcomes(passed=3, failed=1)
+
+
+def test_explicit_loading_next_to_the_entry_point_works(pytester):
+    """``pytest_plugins = [...]`` in a conftest (the usual explicit form) is not refused."""
+    pytester.makeconftest('pytest_plugins = ["spatial_designators.pytest_plugin"]')
+    pytester.makepyfile(
+        """
+        def test_kitchen(sd_world):
+            assert "kitchen_island_surface" in sd_world.surfaces
+        """
+    )
+    result = pytester.runpytest_inprocess(*_plugin_args())
+    result.assert_outcomes(passed=1)
+
+
+def test_a_seed_only_method_marker_keeps_the_class_scene(pytester, tmp_path):
+    pytester.makepyfile(
+        """
+        import pytest
+
+        @pytest.mark.sd_scene("does-not-exist.json")
+        class TestScene:
+            @pytest.mark.sd_scene(seed=3)
+            def test_it(self, sd_world):
+                pass
+        """
+    )
+    result = pytester.runpytest_inprocess(*_plugin_args())
+    result.assert_outcomes(errors=1)  # the class's scene file is looked for, not the kitchen
+    result.stdout.fnmatch_lines(["*does-not-exist.json*"])

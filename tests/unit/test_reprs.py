@@ -120,3 +120,27 @@ def test_designator_repr_kind_text_and_state(reasoner: SpatialReasoner) -> None:
         pass
 
     assert repr(Probe("((near plate-1))")).startswith("<Probe (location): ")
+
+
+def test_a_world_held_by_another_thread_reprs_without_waiting():
+    import threading
+
+    from spatial_designators.world import load_scene
+
+    with load_scene({"environment": "kitchen"}, visual_shapes=False) as world:
+        held, release = threading.Event(), threading.Event()
+
+        def hold() -> None:
+            with world.lock:
+                held.set()
+                release.wait(10)
+
+        t = threading.Thread(target=hold)
+        t.start()
+        held.wait(10)
+        try:
+            assert repr(world) == "<World: busy>"
+        finally:
+            release.set()
+            t.join(10)
+        assert repr(world).startswith("<World: environments ['kitchen']")

@@ -7,6 +7,7 @@ Life cycle :mod:`.client`, :mod:`.environments` and surfaces, :mod:`.objects`, t
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
 import os
 import threading
@@ -128,10 +129,17 @@ class World:
         self.close()
 
     def __repr__(self) -> str:
-        """Summarise the world from its bookkeeping (no pybullet query); holds :attr:`lock`."""
+        """Summarise the world from its bookkeeping (no pybullet query); never waits.
+
+        ``<World: busy>`` while another thread holds :attr:`lock` (a log line or a debugger in
+        one thread must not wait for, or deadlock with, the thread changing the world).
+        """
         if getattr(self, "_client", None) is None:  # __init__ failed before the client
             return "<World: not started>"
-        with self.lock:
+        if not self.lock.acquire(blocking=False):
+            return "<World: busy>"
+        with contextlib.ExitStack() as held:
+            held.callback(self.lock.release)
             if self.closed:
                 return "<World: closed>"
             robot = self.robot
@@ -152,7 +160,6 @@ class World:
         """
         if getattr(self, "_client", None) is None:  # __init__ failed before the client
             return None
-        from ..errors import SpatialDesignatorError
         from ..scenarios import figures  # not at module level: world/ never imports scenarios/
 
         with self.lock:
@@ -160,7 +167,8 @@ class World:
                 return None
             try:
                 return figures.png_bytes(figures.figure(self, caption=repr(self)))
-            except SpatialDesignatorError:
+            except Exception:  # a display hook never raises; logged at DEBUG
+                logging.getLogger(__name__).debug("no figure", exc_info=True)
                 return None
 
     # --- environments and surfaces (environments.py) ---------------------------------------
