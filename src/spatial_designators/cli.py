@@ -166,15 +166,22 @@ def _cmd_arrange(args: argparse.Namespace) -> int:
 
 
 def _cmd_costmap(args: argparse.Namespace) -> int:
-    from .costmaps.render import render_image
+    import contextlib
+
+    from .errors import DesignatorResolutionError
     from .outputs import IMAGE_SUFFIXES, check_new_file, encode_image, write_new_file
-    from .world.topview import top_view
+    from .pose import Pose
+    from .scenarios.figures import figure
 
     out = check_new_file(args.out, force=args.force, suffixes=IMAGE_SUFFIXES)  # before any work
     world, reasoner = _reasoner(args)
     with world:
         cm = reasoner.costmap(args.designator)
-        image = render_image(cm, background=top_view(world, cm.grid))
+        poses: list[Pose] = []
+        with contextlib.suppress(DesignatorResolutionError):  # the chosen pose, if there is one
+            poses = [reasoner.resolve(args.designator).solutions[0].pose_in_world]
+        # the caption, axes in metres, the colour bar, the objects' legend and the chosen pose
+        image = figure(world, costmap=cm, poses=poses, caption=args.designator)
     write_new_file(out, encode_image(image, out.suffix), force=args.force)
     print(f"wrote {printable(out)}")
     return EXIT_OK

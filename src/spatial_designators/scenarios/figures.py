@@ -16,7 +16,10 @@ world point ``(x, y)`` is at image column ``MARGIN_LEFT_PX + (x - xmin) * scale`
 ``caption_px + MARGIN_TOP_PX + (ymax - y) * scale``, where ``caption_px`` is the height of the
 caption band (0 without a caption). Below the plot area are :data:`MARGIN_BOTTOM_PX` for the x
 axis; right of it :data:`MARGIN_RIGHT_PX`, or :data:`COLOUR_BAR_PX` holding the colour bar
-when a costmap is shown.
+when a costmap is shown. Under everything, when the plot shows objects or the robot, is a legend
+(:func:`legend_band`): a swatch and the name of each kind of object shown, in the colours and
+shapes of :data:`~spatial_designators.world.topview.STYLES`, in rows of :data:`LEGEND_ROW_PX`.
+Objects are drawn over the costmap in their own colours.
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ import numpy as np
 from ..costmaps import Grid
 from ..errors import InvalidInputError
 from ..pose import Pose
-from ..world.topview import top_view
+from ..world.topview import ObjectStyle, draw_objects, draw_swatch, top_view
 from .pictures import Bounds, surface_bounds
 
 if TYPE_CHECKING:
@@ -58,6 +61,11 @@ AUTO_SIDE_PX = 640
 #: The most pixels along a side of the plot area.
 MAX_SIDE_PX = 4000
 
+#: Pixels of each row of the legend below the x axis.
+LEGEND_ROW_PX = 22
+
+_LEGEND_SWATCH_PX = 26
+_LEGEND_GAP_PX = 16
 _BAR_GAP_PX = 12
 _BAR_WIDTH_PX = 14
 _MIN_SHORT_SIDE_PX = 240  # the automatic scale keeps the shorter side at least this long
@@ -128,17 +136,19 @@ def figure(
                 "give smaller bounds or a smaller scale"
             )
         width, height = max(1, width), max(1, height)
+        grid = Grid((xmin, ymax - height / scale), 1.0 / scale, (height, width))
         if world is None:
             plot = np.empty((height, width, 3), dtype=np.uint8)
             plot[:] = _FLOOR
         else:
-            grid = Grid((xmin, ymax - height / scale), 1.0 / scale, (height, width))
-            plot = top_view(world, grid)
+            plot = top_view(world, grid, objects=False)
         peak = 0.0
         if costmap is not None:
             peak = float(costmap.max_value)
             _overlay(plot, _sample(costmap, box, width, height, scale), peak)
-        if world is not None:
+        styles: list[ObjectStyle] = []
+        if world is not None:  # over the costmap, in their own colours
+            styles = draw_objects(plot, world, grid)
             _label_objects(plot, world, box, scale)
     _mark_poses(plot, points, names, box, scale)
     right = COLOUR_BAR_PX if costmap is not None else MARGIN_RIGHT_PX
@@ -151,9 +161,35 @@ def figure(
     _axes(canvas, box, scale, width, height)
     if costmap is not None:
         _colour_bar(canvas, MARGIN_LEFT_PX + width + _BAR_GAP_PX, height, peak)
+    if styles:
+        canvas = np.vstack([canvas, legend_band(canvas.shape[1], styles)])
     if caption:
         canvas = np.vstack([_caption_band(canvas.shape[1], caption), canvas])
     return canvas
+
+
+def legend_band(width: int, styles: Sequence[ObjectStyle]) -> np.ndarray:
+    """A white band ``width`` pixels wide naming each style beside its swatch.
+
+    The entries run left to right from :data:`MARGIN_LEFT_PX`, wrapping to more rows of
+    :data:`LEGEND_ROW_PX` pixels; the band is ``LEGEND_ROW_PX`` times the rows high.
+    """
+    placed: list[tuple[int, int, ObjectStyle]] = []  # (row, left, style)
+    row, left = 0, MARGIN_LEFT_PX
+    for style in styles:
+        w = _LEGEND_SWATCH_PX + 6 + _text_size(style.label)[0]
+        if left > MARGIN_LEFT_PX and left + w > width - 4:
+            row, left = row + 1, MARGIN_LEFT_PX
+        placed.append((row, left, style))
+        left += w + _LEGEND_GAP_PX
+    band = np.empty((LEGEND_ROW_PX * (row + 1), width, 3), dtype=np.uint8)
+    band[:] = _WHITE
+    for r, u, style in placed:
+        v = r * LEGEND_ROW_PX + LEGEND_ROW_PX // 2
+        draw_swatch(band, style, (u + _LEGEND_SWATCH_PX // 2, v), _LEGEND_SWATCH_PX)
+        _, h = _text_size(style.label)
+        _text(band, style.label, (u + _LEGEND_SWATCH_PX + 6, v + h // 2))
+    return band
 
 
 def png_bytes(image: np.ndarray) -> bytes:

@@ -11,16 +11,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from ..costmaps import Grid
-from ..world.topview import top_view
 
 if TYPE_CHECKING:
     from ..costmaps import LocationCostmap
     from ..world import Surface, World
+    from .figures import PoseLike
 
 Bounds = tuple[float, float, float, float]
 
@@ -30,31 +30,6 @@ def surface_bounds(surface: Surface, margin_m: float = 0.15) -> Bounds:
     corners = np.asarray(surface.corners_xy_in_world(), dtype=float)
     lo, hi = corners.min(axis=0) - margin_m, corners.max(axis=0) + margin_m
     return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
-
-
-def _crop(grid: Grid, bounds: Bounds | None) -> tuple[int, int, int, int]:
-    rows, cols = grid.shape
-    if bounds is None:
-        return 0, rows, 0, cols
-    ox, oy = grid.origin_xy_m
-    res = grid.resolution_m
-    c0 = max(0, math.floor((bounds[0] - ox) / res))
-    r0 = max(0, math.floor((bounds[1] - oy) / res))
-    c1 = min(cols, math.ceil((bounds[2] - ox) / res))
-    r1 = min(rows, math.ceil((bounds[3] - oy) / res))
-    return r0, max(r0 + 1, r1), c0, max(c0 + 1, c1)
-
-
-def _values_in(costmap: LocationCostmap, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
-    """The normalised values of the grid cells ``[r0:r1, c0:c1]`` (zero outside the window)."""
-    out = np.zeros((r1 - r0, c1 - c0), dtype=np.float64)
-    m = costmap.window_matrix
-    wr, wc = costmap.window_offset
-    a0, a1 = max(r0, wr), min(r1, wr + m.shape[0])
-    b0, b1 = max(c0, wc), min(c1, wc + m.shape[1])
-    if a0 < a1 and b0 < b1:
-        out[a0 - r0 : a1 - r0, b0 - c0 : b1 - c0] = m[a0 - wr : a1 - wr, b0 - wc : b1 - wc]
-    return out
 
 
 def _write(path: str | Path, image: np.ndarray) -> Path:
@@ -67,26 +42,6 @@ def _write(path: str | Path, image: np.ndarray) -> Path:
     return write_atomic(path, data)
 
 
-def _caption(image: np.ndarray, text: str) -> np.ndarray:
-    import cv2
-
-    if not text:
-        return image
-    per_line = max(10, (image.shape[1] - 8) // 7)
-    lines, line = [], ""
-    for word in text.split(" "):
-        if line and len(line) + 1 + len(word) > per_line:
-            lines.append(line)
-            line = word
-        else:
-            line = f"{line} {word}" if line else word
-    lines.append(line)
-    band = np.full((8 + 16 * len(lines), image.shape[1], 3), 255, dtype=np.uint8)
-    for i, row in enumerate(lines):
-        cv2.putText(band, row, (4, 16 + 16 * i), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1)
-    return np.vstack([band, image])
-
-
 def costmap_picture(
     costmap: LocationCostmap,
     world: World,
@@ -95,9 +50,11 @@ def costmap_picture(
     bounds: Bounds | None = None,
     scale: int = 3,
     caption: str = "",
+    poses: Sequence[PoseLike] = (),
 ) -> Path:
     """Write :func:`costmap_image` to ``path`` (``.png`` or ``.jpg``); return the path."""
-    return _write(path, costmap_image(costmap, world, bounds=bounds, scale=scale, caption=caption))
+    image = costmap_image(costmap, world, bounds=bounds, scale=scale, caption=caption, poses=poses)
+    return _write(path, image)
 
 
 def costmap_image(
@@ -107,8 +64,12 @@ def costmap_image(
     bounds: Bounds | None = None,
     scale: int = 3,
     caption: str = "",
+    poses: Sequence[PoseLike] = (),
 ) -> np.ndarray:
-    """Draw a costmap's values (INFERNO colours) over the scene's top view.
+    """Draw a costmap's values (INFERNO colours) over the scene's top view, as a figure.
+
+    The figure (:func:`~.figures.figure`) has the caption above, axes in metres, the colour
+    bar, the objects by type with their legend and the poses marked.
 
     Args:
         costmap: The (merged) costmap; its matrix is computed if needed.
@@ -116,29 +77,22 @@ def costmap_image(
         bounds: World rectangle to show, m (default: the whole grid).
         scale: Pixels per costmap cell.
         caption: Text above the picture (e.g. the designator).
+        poses: Poses to mark (e.g. where the object was placed).
 
     Returns:
         An ``(H, W, 3)`` uint8 BGR image, +y up.
     """
-    import cv2
+    from .figures import figure
 
     grid = costmap.grid
-    r0, r1, c0, c1 = _crop(grid, bounds)
-    # only the shown cells: the top view of the crop and the window's values in it (the whole
-    # 7 m x 7 m grid at 1 cm took 4 of a picture's 8 ms)
-    background = top_view(world, grid.subgrid(r0, r1, c0, c1))[::-1]  # rows from min y
-    values = _values_in(costmap, r0, r1, c0, c1)
-    peak = float(costmap.max_value) or 1.0
-    level = np.clip(np.round(255.0 * values / peak), 0, 255).astype(np.uint8)
-    heat = cv2.applyColorMap(level, cv2.COLORMAP_INFERNO)
-    mask = values > 0.0
-    image = background.copy()
-    image[mask] = (0.35 * background[mask] + 0.65 * heat[mask]).astype(np.uint8)
-    image = np.ascontiguousarray(image[::-1])  # +y up
-    image = cv2.resize(
-        image, (image.shape[1] * scale, image.shape[0] * scale), interpolation=cv2.INTER_NEAREST
+    return figure(
+        world,
+        bounds=grid.extent if bounds is None else bounds,
+        costmap=costmap,
+        poses=poses,
+        caption=caption or None,
+        scale_px_per_m=scale / grid.resolution_m,
     )
-    return _caption(image, caption)
 
 
 def top_view_picture(
@@ -149,17 +103,124 @@ def top_view_picture(
 
 
 def top_view_image(
-    world: World, grid: Grid, *, bounds: Bounds | None = None, scale: int = 3
+    world: World,
+    grid: Grid,
+    *,
+    bounds: Bounds | None = None,
+    scale: int = 3,
+    caption: str = "",
+    poses: Sequence[PoseLike] = (),
+    labels: Sequence[str] | None = None,
 ) -> np.ndarray:
-    """The schematic top view of ``world`` over ``grid``, cropped to ``bounds`` (m), +y up."""
-    import cv2
+    """The top view of ``world`` over ``grid`` cropped to ``bounds`` (m) as a figure, +y up.
 
-    r0, r1, c0, c1 = _crop(grid, bounds)
-    image = top_view(world, grid.subgrid(r0, r1, c0, c1))
-    image = cv2.resize(
-        image, (image.shape[1] * scale, image.shape[0] * scale), interpolation=cv2.INTER_NEAREST
+    The figure (:func:`~.figures.figure`) has axes in metres, the objects by type with their
+    legend, ``caption`` above (if any) and ``poses`` marked (labelled by ``labels``).
+    ``scale`` is pixels per grid cell.
+    """
+    from .figures import figure
+
+    return figure(
+        world,
+        bounds=grid.extent if bounds is None else bounds,
+        poses=poses,
+        labels=labels,
+        caption=caption or None,
+        scale_px_per_m=scale / grid.resolution_m,
     )
-    return image
+
+
+#: The vertical field of view of :func:`render_3d_image`, degrees.
+FOV_DEG = 55.0
+
+
+class CameraView(NamedTuple):
+    """Where :func:`render_3d_image` looks from: its keyword arguments of the same names."""
+
+    target_in_world: tuple[float, float, float]
+    distance_m: float
+    yaw_deg: float
+    pitch_deg: float
+
+
+def eye_in_world(view: CameraView) -> tuple[float, float, float]:
+    """The camera position of a view (pybullet's yaw-pitch convention, +z up), m."""
+    yaw, pitch = math.radians(view.yaw_deg), math.radians(view.pitch_deg)
+    x, y, z = view.target_in_world
+    horizontal = view.distance_m * math.cos(pitch)
+    return (
+        x + horizontal * math.sin(yaw),
+        y - horizontal * math.cos(yaw),
+        z - view.distance_m * math.sin(pitch),
+    )
+
+
+def project(
+    view: CameraView, points: np.ndarray, size_px: tuple[int, int] = (640, 480)
+) -> np.ndarray:
+    """Pinhole image positions ``(u, v)`` (pixels, v down) of world points ``(N, 3)``.
+
+    Points behind the camera get ``nan``.
+    """
+    eye = np.array(eye_in_world(view))
+    forward = np.array(view.target_in_world) - eye
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    rel = np.asarray(points, dtype=float) - eye
+    depth = rel @ forward
+    focal = size_px[1] / 2.0 / math.tan(math.radians(FOV_DEG) / 2.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = size_px[0] / 2.0 + focal * (rel @ right) / depth
+        v = size_px[1] / 2.0 - focal * (rel @ up) / depth
+    out = np.stack([u, v], axis=1)
+    out[depth <= 0.05] = np.nan
+    return out
+
+
+def table_camera(
+    world: World,
+    table: Surface,
+    *,
+    pitch_deg: float = -40.0,
+    size_px: tuple[int, int] = (640, 480),
+    margin: float = 0.08,
+) -> CameraView:
+    """A view of the whole ``table`` from the side opposite the robot's base.
+
+    The camera looks at the table's centre from beyond it, as seen from the robot (without a
+    robot: from -y), down at ``pitch_deg``, just far enough that the four corners of the
+    table's rectangle are in the picture, ``margin`` of its width and height inside the edges.
+    So the robot is behind the table, never between the camera and it.
+    """
+    corners_xy = np.asarray(table.corners_xy_in_world(), dtype=float)
+    lo, hi = corners_xy.min(axis=0), corners_xy.max(axis=0)
+    cx, cy = (float(v) for v in (lo + hi) / 2.0)
+    z = float(table.top_z_m)
+    away = np.array([0.0, -1.0])
+    if world.robot is not None:
+        rx, ry, _ = world.robot_base
+        d = np.array([cx - rx, cy - ry])
+        if float(np.hypot(*d)) > 1e-6:
+            away = d / float(np.hypot(*d))
+    yaw_deg = math.degrees(math.atan2(float(away[0]), float(-away[1])))
+    box = np.array([[lo[0], lo[1], z], [hi[0], lo[1], z], [hi[0], hi[1], z], [lo[0], hi[1], z]])
+    width, height = size_px
+    distance = 0.3
+    while True:
+        view = CameraView((cx, cy, z), distance, yaw_deg, pitch_deg)
+        uv = project(view, box, size_px)
+        inside = (
+            np.isfinite(uv).all()
+            and bool((uv[:, 0] >= margin * width).all())
+            and bool((uv[:, 0] <= (1.0 - margin) * width).all())
+            and bool((uv[:, 1] >= margin * height).all())
+            and bool((uv[:, 1] <= (1.0 - margin) * height).all())
+        )
+        if inside or distance > 50.0:
+            return view
+        distance *= 1.05
 
 
 def render_3d(
@@ -212,7 +273,7 @@ def render_3d_image(
         list(target_in_world), distance_m, yaw_deg, pitch_deg, 0.0, 2, physicsClientId=cid
     )
     projection = pybullet.computeProjectionMatrixFOV(
-        55.0, width / height, 0.05, 20.0, physicsClientId=cid
+        FOV_DEG, width / height, 0.05, 20.0, physicsClientId=cid
     )
     _, _, rgba, _, _ = pybullet.getCameraImage(
         width,

@@ -77,7 +77,7 @@ def write_outputs(
             :class:`OutputFolder` without ``force``).
     """
     from ..errors import InvalidInputError
-    from .pictures import render_3d_image, surface_bounds, top_view_image
+    from .pictures import render_3d_image, surface_bounds, table_camera, top_view_image
 
     folder = table_setting.output
     if out_dir is not None and (
@@ -91,9 +91,22 @@ def write_outputs(
         table = world.surface(table_setting.config.table)
         bounds = surface_bounds(table)
         grid = table_setting.reasoner.costmap(f"((on {table.name}))").grid
-        folder.write_image(TOP_VIEW_NAME, top_view_image(world, grid, bounds=bounds))
-        x, y = table.center_xy_in_world
-        image = render_3d_image(world, target_in_world=(x, y, table.top_z_m))
+        placed = report.placements
+        caption = (
+            f"((on {table.name})): the final table, {len(placed)} objects placed "
+            "(markers: the chosen poses, numbered in the order placed)"
+        )
+        poses = [p.placement.pose_in_world for p in placed]
+        image = top_view_image(world, grid, bounds=bounds, caption=caption, poses=poses)
+        folder.write_image(TOP_VIEW_NAME, image)
+        view = table_camera(world, table)  # the whole table, from beyond it seen from the robot
+        image = render_3d_image(
+            world,
+            target_in_world=view.target_in_world,
+            distance_m=view.distance_m,
+            yaw_deg=view.yaw_deg,
+            pitch_deg=view.pitch_deg,
+        )
         folder.write_image(VIEW_3D_NAME, image)
         write_report(folder, report)
     except KeyboardInterrupt:

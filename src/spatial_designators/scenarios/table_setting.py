@@ -58,6 +58,7 @@ from .run_outputs import write_outputs as write_outputs
 if TYPE_CHECKING:
     from ..arrangements import Arrangement
     from ..outputs import OutputFolder
+    from ..pose import Pose
     from ..world import World
 
 Progress = Callable[[str], None]
@@ -252,7 +253,7 @@ class TableSetting:
                 self._tuck()
             raise
         self.stages.append((item.name, description))
-        picture_s = self._draw_stage(item.name, description)
+        picture_s = self._draw_stage(item.name, description, placement.pose_in_world)
         if robot:
             if placement.base is not None and placement.joint_positions is not None:
                 self.world.set_robot_base(placement.base)
@@ -422,8 +423,8 @@ class TableSetting:
             for k in range(1, SHIFTED_LAYOUTS + 1)
         ]
 
-    def _draw_stage(self, name: str, description: str) -> float:
-        """Draw the stage's costmap over the current scene; return the seconds it took."""
+    def _draw_stage(self, name: str, description: str, pose: Pose) -> float:
+        """Draw the stage's costmap over the current scene, ``pose`` marked; its seconds."""
         if self.output is None:
             return 0.0
         from .pictures import costmap_image, surface_bounds
@@ -431,7 +432,7 @@ class TableSetting:
         start = time.perf_counter()
         bounds = surface_bounds(self.world.surface(self.config.table))
         cm = self.reasoner.costmap(description)
-        image = costmap_image(cm, self.world, bounds=bounds, caption=description)
+        image = costmap_image(cm, self.world, bounds=bounds, caption=description, poses=[pose])
         self.pictures.append(self.output.write_image(picture_name(len(self.stages), name), image))
         return time.perf_counter() - start
 
