@@ -70,6 +70,8 @@ class Placement:
     base: tuple[float, float, float] | None = None
     arm: str | None = None
     joint_positions: Mapping[str, float] | None = None
+    # the world it was found in, weakly (for _repr_png_'s top view); None: drawn without one
+    _world: weakref.ref[World] | None = field(default=None, kw_only=True, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.joint_positions is not None:
@@ -80,6 +82,31 @@ class Placement:
     def yaw(self) -> float:
         """The pose's rotation about z, radians."""
         return self.pose_in_world.yaw
+
+    def _repr_png_(self) -> bytes | None:
+        """A PNG figure for Jupyter; None when its world is closed or nothing can be drawn.
+
+        The top view of the pose's support with the pose marked (its yaw), the support as
+        caption (:func:`~spatial_designators.scenarios.figures.figure`); the world is not
+        changed.
+        """
+        import contextlib
+
+        from .scenarios import figures
+
+        world = None if self._world is None else self._world()
+        if self._world is not None and (world is None or world.closed):
+            return None
+        caption = f"on {self.support}" if self.support is not None else "no support"
+        if self.base is not None:
+            caption += f", robot base ({self.base[0]:.3f}, {self.base[1]:.3f}) m"
+        with contextlib.nullcontext() if world is None else world.lock:
+            try:
+                image = figures.figure(world, poses=[self.pose_in_world], caption=caption)
+                return figures.png_bytes(image)
+            except Exception:  # a display hook never raises; logged at DEBUG
+                logging.getLogger(__name__).debug("no figure", exc_info=True)
+                return None
 
     def joint_values(self, joint_names: Iterable[str]) -> tuple[float, ...]:
         """The values of ``joint_names`` (e.g. an arm's 7 joints) in :attr:`joint_positions`.
@@ -378,12 +405,13 @@ class SpatialReasoner:
         for key in ("on", "in"):  # stacked on an object, in a container
             holder = designator.get(key) if designator is not None else None
             if isinstance(holder, str) and holder not in self.world.surfaces:
-                return Placement(pose, holder, **notes)
+                return Placement(pose, holder, **notes, _world=weakref.ref(self.world))
         bottom = pose.z
         if designator is not None:
             bottom = self.context.bottom_z(self.context.placed(designator), pose)
         surface = self.world.surface_below(pose.x, pose.y, bottom + 0.01)
-        return Placement(pose, None if surface is None else surface.name, **notes)
+        support = None if surface is None else surface.name
+        return Placement(pose, support, **notes, _world=weakref.ref(self.world))
 
     def resolve(
         self,

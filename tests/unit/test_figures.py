@@ -212,3 +212,30 @@ def test_long_captions_wrap_to_the_width(world: World) -> None:
     long = figures.figure(world, bounds=BOUNDS, scale_px_per_m=SCALE, caption="word " * 200)
     assert long.shape[1] == short.shape[1]
     assert long.shape[0] > short.shape[0] + 3 * 18
+
+
+def test_a_placement_draws_its_pose_on_its_support_and_not_after_close() -> None:
+    import cv2
+    import numpy as np
+
+    from spatial_designators import SpatialReasoner
+    from spatial_designators.world import load_scene
+
+    scene = {
+        "environment": "kitchen",
+        "objects": [{"name": "plate-1", "type": "plate", "position": [-1.0, 1.5]}],
+    }
+    with load_scene(scene, visual_shapes=False) as world:
+        placement = (
+            SpatialReasoner(world, seed=0)
+            .resolve("((left-of plate-1) (near plate-1) (for fork-1))")
+            .solutions[0]
+        )
+        before = world.object_pose("plate-1")
+        png = placement._repr_png_()
+        assert world.object_pose("plate-1") == before
+    assert png is not None and png.startswith(b"\x89PNG")
+    image = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)
+    assert image.shape[1] >= 300
+    assert np.all(image == np.array([255, 255, 0], np.uint8), axis=2).sum() >= 20  # the marker
+    assert placement._repr_png_() is None  # its world is closed
