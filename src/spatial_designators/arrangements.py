@@ -23,7 +23,6 @@ The world is unchanged until :meth:`Arrangement.apply` (or :meth:`World.apply
 
 from __future__ import annotations
 
-import logging
 import time
 import weakref
 from collections.abc import Iterator, Mapping
@@ -181,27 +180,17 @@ class Arrangement:
         The top view of the supports, every placed pose labelled by its object's name
         (:func:`~spatial_designators.scenarios.figures.figure`); the world is not changed.
         """
-        import contextlib
-
         from .scenarios import figures
 
-        world = None if self._world is None else self._world()
-        if not self.placements or (self._world is not None and (world is None or world.closed)):
+        if not self.placements:
             return None
         names = list(self.placements)
         caption = "arrangement: " + ", ".join(f"{n} ({self.types.get(n, '?')})" for n in names)
-        with contextlib.nullcontext() if world is None else world.lock:
-            try:
-                image = figures.figure(
-                    world,
-                    poses=[p.pose_in_world for p in self.placements.values()],
-                    labels=names,
-                    caption=caption,
-                )
-                return figures.png_bytes(image)
-            except Exception:  # a display hook never raises; logged at DEBUG
-                logging.getLogger(__name__).debug("no figure", exc_info=True)
-                return None
+        poses = [p.pose_in_world for p in self.placements.values()]
+        return figures.display_png(
+            self._world,
+            lambda world: figures.figure(world, poses=poses, labels=names, caption=caption),
+        )
 
     def apply(self, world: World) -> None:
         """Commit the arrangement: add the new objects at their poses, move the existing ones.

@@ -285,6 +285,16 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _add_sampler(parser: argparse.ArgumentParser, what: str) -> None:
+    """The ``--sampler`` option of a command; ``what`` starts its help."""
+    parser.add_argument(
+        "--sampler",
+        choices=("auto", "random", "priority"),
+        default="auto",
+        help=f"{what}; auto: priority for directional relations and table settings, else random",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``spatial-designators`` command."""
     parser = argparse.ArgumentParser(
@@ -335,15 +345,7 @@ def build_parser() -> argparse.ArgumentParser:
             "designator", help="the description, e.g. '((left-of plate-1) (for fork-1))'"
         )
         cmd.add_argument("--seed", type=int, default=0, help="seed of every random choice")
-        cmd.add_argument(
-            "--sampler",
-            choices=("auto", "random", "priority"),
-            default="auto",
-            help=(
-                "costmap sampler; auto: priority for directional relations and table settings, "
-                "else random"
-            ),
-        )
+        _add_sampler(cmd, "costmap sampler")
         cmd.set_defaults(handler=handler)
         if name == "resolve":
             cmd.add_argument("--n", type=_positive_int, default=1, help="number of solutions")
@@ -382,15 +384,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--sets", type=_positive_int, default=4, help="number of place settings, 1 to 8"
     )
     ts.add_argument("--seed", type=int, default=0, help="seed of every random choice")
-    ts.add_argument(
-        "--sampler",
-        choices=("auto", "random", "priority"),
-        default="auto",
-        help=(
-            "costmap sampler of every designator; auto: priority for directional relations "
-            "and table settings, else random"
-        ),
-    )
+    _add_sampler(ts, "costmap sampler of every designator")
     ts.add_argument("--clutter", type=int, default=0, help="objects put on the table first")
     ts.add_argument("--table", default="kitchen_island_surface", help="the surface to set")
     ts.add_argument(

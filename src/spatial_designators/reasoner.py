@@ -90,23 +90,15 @@ class Placement:
         caption (:func:`~spatial_designators.scenarios.figures.figure`); the world is not
         changed.
         """
-        import contextlib
-
         from .scenarios import figures
 
-        world = None if self._world is None else self._world()
-        if self._world is not None and (world is None or world.closed):
-            return None
         caption = f"on {self.support}" if self.support is not None else "no support"
         if self.base is not None:
             caption += f", robot base ({self.base[0]:.3f}, {self.base[1]:.3f}) m"
-        with contextlib.nullcontext() if world is None else world.lock:
-            try:
-                image = figures.figure(world, poses=[self.pose_in_world], caption=caption)
-                return figures.png_bytes(image)
-            except Exception:  # a display hook never raises; logged at DEBUG
-                logging.getLogger(__name__).debug("no figure", exc_info=True)
-                return None
+        return figures.display_png(
+            self._world,
+            lambda world: figures.figure(world, poses=[self.pose_in_world], caption=caption),
+        )
 
     def joint_values(self, joint_names: Iterable[str]) -> tuple[float, ...]:
         """The values of ``joint_names`` (e.g. an arm's 7 joints) in :attr:`joint_positions`.
@@ -215,32 +207,24 @@ class Resolution:
         solution's pose numbered in chain order, the designator as caption
         (:func:`~spatial_designators.scenarios.figures.figure`); the world is not changed.
         """
-        import contextlib
-
         from .scenarios import figures
 
-        world = None if self._world is None else self._world()
-        if self._world is not None and (world is None or world.closed):
-            return None
-        resolver = self.designator.resolver
-        with contextlib.nullcontext() if world is None else world.lock:
+        def draw(world: World | None) -> np.ndarray:
+            resolver = self.designator.resolver
             try:
-                costmaps = None if resolver is None else resolver.costmaps
-                cm = None if costmaps is None else costmaps.computed_costmap(self.designator)
-            except Exception:  # a display hook never raises; logged at DEBUG
-                logging.getLogger(__name__).debug("no figure", exc_info=True)
-                cm = None  # the poses are still worth drawing
-            try:
-                image = figures.figure(
-                    world,
-                    costmap=cm,
-                    poses=[s.pose_in_world for s in self.solutions],
-                    caption=self.designator.description_text(),
+                cm = (
+                    None
+                    if resolver is None
+                    else resolver.costmaps.computed_costmap(self.designator)
                 )
-                return figures.png_bytes(image)
-            except Exception:  # a display hook never raises; logged at DEBUG
-                logging.getLogger(__name__).debug("no figure", exc_info=True)
-                return None
+            except Exception:  # the poses are still worth drawing
+                logging.getLogger(__name__).debug("no costmap in the figure", exc_info=True)
+                cm = None
+            poses = [s.pose_in_world for s in self.solutions]
+            caption = self.designator.description_text()
+            return figures.figure(world, costmap=cm, poses=poses, caption=caption)
+
+        return figures.display_png(self._world, draw)
 
 
 class SpatialReasoner:

@@ -41,6 +41,11 @@ def radians(value: float) -> float:
     return _round(value, ANGLE_DECIMALS)
 
 
+def square_metres(value: float) -> float:
+    """An area in m^2 rounded to 1e-8 m^2 (0.1 mm x 0.1 mm)."""
+    return _round(value, 2 * LENGTH_DECIMALS)
+
+
 def seconds(value: float) -> float:
     """A duration in seconds rounded to 1 microsecond."""
     return _round(value, SECONDS_DECIMALS)

@@ -33,7 +33,7 @@ def test_the_helpers_round_and_drop_negative_zeros():
     assert rounding.radians(6.123233995736766e-17) == 0.0
     assert rounding.radians(3.14159265358979) == 3.141593
     assert rounding.base_pose((1.00004, -2.00006, 1.5707963267)) == [1.0, -2.0001, 1.570796]
-    assert rounding.seconds(0.0123456789) == 0.012346
+    assert rounding.seconds(0.0123456789) == 0.012346  # a given number, not a measured time
     assert rounding.ms(12.3456789) == 12.346
 
 

@@ -25,8 +25,10 @@ Objects are drawn over the costmap in their own colours.
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
-from collections.abc import Iterable, Sequence
+import weakref
+from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
@@ -36,6 +38,8 @@ from ..errors import InvalidInputError
 from ..pose import Pose
 from ..world.topview import ObjectStyle, draw_objects, draw_swatch, top_view
 from .pictures import Bounds, surface_bounds
+
+_log = logging.getLogger(__name__)
 
 if TYPE_CHECKING:
     from ..costmaps import LocationCostmap
@@ -193,21 +197,41 @@ def legend_band(width: int, styles: Sequence[ObjectStyle]) -> np.ndarray:
 
 
 def png_bytes(image: np.ndarray) -> bytes:
-    """The PNG file contents of an ``(H, W, 3)`` uint8 BGR image (:func:`cv2.imencode`).
+    """The PNG file contents of an ``(H, W, 3)`` uint8 BGR image.
 
     Raises:
         InvalidInputError: not such an image, or opencv cannot encode it.
     """
-    import cv2
+    from ..outputs import encode_image
 
     if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8 or image.size == 0:
         raise InvalidInputError(
             f"expected an (H, W, 3) uint8 image, got {image.shape} {image.dtype}"
         )
-    ok, data = cv2.imencode(".png", image)
-    if not ok:
-        raise InvalidInputError("opencv could not encode the image as PNG")
-    return data.tobytes()
+    return encode_image(image, ".png")
+
+
+def display_png(
+    world: World | weakref.ref[World] | None, draw: Callable[[World | None], np.ndarray]
+) -> bytes | None:
+    """``draw``'s figure as PNG bytes for a ``_repr_png_``; None when it cannot be drawn.
+
+    ``world`` (or a weak reference to it) is held locked while ``draw(world)`` runs; None
+    when it is gone or closed. A display hook never raises: any error gives None (logged at
+    DEBUG on this module's logger).
+    """
+    if isinstance(world, weakref.ref):
+        world = world()
+        if world is None:
+            return None
+    if world is not None and world.closed:
+        return None
+    try:
+        with contextlib.nullcontext() if world is None else world.lock:
+            return png_bytes(draw(world))
+    except Exception:  # a display hook never raises
+        _log.debug("no figure", exc_info=True)
+        return None
 
 
 # --- bounds and scale ----------------------------------------------------------------------------

@@ -82,16 +82,14 @@ def costmap_image(
     Returns:
         An ``(H, W, 3)`` uint8 BGR image, +y up.
     """
-    from .figures import figure
-
-    grid = costmap.grid
-    return figure(
+    return top_view_image(
         world,
-        bounds=grid.extent if bounds is None else bounds,
-        costmap=costmap,
+        costmap.grid,
+        bounds=bounds,
+        scale=scale,
+        caption=caption,
         poses=poses,
-        caption=caption or None,
-        scale_px_per_m=scale / grid.resolution_m,
+        costmap=costmap,
     )
 
 
@@ -111,18 +109,20 @@ def top_view_image(
     caption: str = "",
     poses: Sequence[PoseLike] = (),
     labels: Sequence[str] | None = None,
+    costmap: LocationCostmap | None = None,
 ) -> np.ndarray:
     """The top view of ``world`` over ``grid`` cropped to ``bounds`` (m) as a figure, +y up.
 
     The figure (:func:`~.figures.figure`) has axes in metres, the objects by type with their
-    legend, ``caption`` above (if any) and ``poses`` marked (labelled by ``labels``).
-    ``scale`` is pixels per grid cell.
+    legend, ``caption`` above (if any) and ``poses`` marked (labelled by ``labels``), and
+    ``costmap`` overlaid with its colour bar when given. ``scale`` is pixels per grid cell.
     """
     from .figures import figure
 
     return figure(
         world,
         bounds=grid.extent if bounds is None else bounds,
+        costmap=costmap,
         poses=poses,
         labels=labels,
         caption=caption or None,

@@ -386,7 +386,7 @@ def scene_summary(world: World) -> dict[str, Any]:
             "top_z": rounding.metres(s.top_z_m),
             "shape": s.shape,
             "vertex_count": s.region.vertex_count,
-            "area": round(s.region.area_m2, 8) + 0.0,
+            "area": rounding.square_metres(s.region.area_m2),
             "height": rounding.metres(s.top_z_m),
             "level": s.level,
             "outline": [[rounding.lengths(p) for p in ring] for ring in s.region.exteriors_xy()],

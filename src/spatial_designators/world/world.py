@@ -7,7 +7,6 @@ Life cycle :mod:`.client`, :mod:`.environments` and surfaces, :mod:`.objects`, t
 from __future__ import annotations
 
 import contextlib
-import logging
 import math
 import os
 import threading
@@ -162,14 +161,7 @@ class World:
             return None
         from ..scenarios import figures  # not at module level: world/ never imports scenarios/
 
-        with self.lock:
-            if self.closed:
-                return None
-            try:
-                return figures.png_bytes(figures.figure(self, caption=repr(self)))
-            except Exception:  # a display hook never raises; logged at DEBUG
-                logging.getLogger(__name__).debug("no figure", exc_info=True)
-                return None
+        return figures.display_png(self, lambda world: figures.figure(world, caption=repr(self)))
 
     # --- environments and surfaces (environments.py) ---------------------------------------
     def add_environment(
