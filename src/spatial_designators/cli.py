@@ -249,6 +249,25 @@ def _cmd_table_setting(args: argparse.Namespace) -> int:
     return EXIT_OK if report.success else EXIT_UNRESOLVED
 
 
+def _cmd_view(args: argparse.Namespace) -> int:
+    from .viewer import Viewer, import_viser, viewer_scene
+
+    import_viser()  # a missing extra is bad input before the scene loads
+    world, reasoner = _reasoner(args)
+    with world:  # the viewer keeps what it read: the world closes before serving
+        scene = viewer_scene(world, args.designator, n=args.n, reasoner=reasoner)
+    if scene.note:
+        print(f"spatial-designators: {printable(scene.note)}", file=sys.stderr)
+    with Viewer(scene, host=args.host, port=args.port) as viewer:
+        seconds = "" if args.seconds is None else f" for {args.seconds:g} s"
+        print(f"viewer at {viewer.url}{seconds} (Ctrl-C to stop)", flush=True)
+        try:
+            viewer.wait(args.seconds)
+        except KeyboardInterrupt:  # the way to stop a viewer: not an interruption of work
+            print("spatial-designators: viewer stopped", file=sys.stderr, flush=True)
+    return EXIT_OK
+
+
 def _progress_line(line: str) -> None:
     """Print one progress line of a command on stderr (not with ``-q``)."""
     print(printable(line), file=sys.stderr, flush=True)
@@ -282,6 +301,28 @@ def _positive_int(text: str) -> int:
         value = 0
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return value
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is 0..65535, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
     return value
 
 
@@ -369,6 +410,32 @@ def build_parser() -> argparse.ArgumentParser:
     arrange.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     arrange.add_argument("--json", action="store_true", help="print the result as JSON")
     arrange.set_defaults(handler=_cmd_arrange, sampler="auto")
+    view = sub.add_parser(
+        "view",
+        help="show a scene (and a designator's costmap and solutions) in a 3D browser viewer",
+        description=(
+            "Serve an interactive 3D viewer (viser; pip install 'spatial_designators[viewer]'): "
+            "the scene's bodies, the designator's costmap as a coloured height field, its "
+            "solutions as frames and a slider through them. Runs until Ctrl-C (exit 0)."
+        ),
+        formatter_class=_HelpFormatter,
+    )
+    view.add_argument("scene", help="scene JSON file, or 'kitchen' (built-in)")
+    view.add_argument(
+        "designator",
+        nargs="?",
+        help="a designator to show, e.g. '((left-of plate-1) (for fork-1))'",
+    )
+    view.add_argument(
+        "--port", type=_port, default=8080, help="TCP port (0: a free one; taken: the next free)"
+    )
+    view.add_argument("--host", default="127.0.0.1", help="interface to listen on")
+    view.add_argument("--n", type=_positive_int, default=10, help="solutions to show")
+    view.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+    view.add_argument(
+        "--seconds", type=_positive_float, help="serve this long, then exit (default: until Ctrl-C)"
+    )
+    view.set_defaults(handler=_cmd_view, sampler="auto")
     ts = sub.add_parser(
         "table-setting",
         help="set a table for N in projection (the thesis scenario) and report every placement",

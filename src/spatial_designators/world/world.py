@@ -32,7 +32,10 @@ if TYPE_CHECKING:
     import numpy as np
     from typing_extensions import Self
 
+    from ..designators.designator import LocationDesignator
+    from ..reasoner import SpatialReasoner
     from ..typing import WorldChange
+    from ..viewer import Viewer
 
 
 class World:
@@ -162,6 +165,46 @@ class World:
         from ..scenarios import figures  # not at module level: world/ never imports scenarios/
 
         return figures.display_png(self, lambda world: figures.figure(world, caption=repr(self)))
+
+    def show(
+        self,
+        designator: str | LocationDesignator | None = None,
+        *,
+        n: int = 10,
+        seed: int = 0,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        reasoner: SpatialReasoner | None = None,
+    ) -> Viewer:
+        """Open the scene in an interactive 3D viewer in the browser (viser, extra ``[viewer]``).
+
+        Shows every body (the robot in its current joints), and with a designator its costmap
+        as a coloured height field, its first ``n`` solutions as frames with the placed object
+        at the selected one, and a slider through the solutions
+        (:mod:`spatial_designators.viewer`). The world is read now and not changed; the viewer
+        keeps what it read, so the world may be closed while the viewer runs.
+
+        Args:
+            designator: A location designator to show, or None for the scene alone.
+            n: Solutions to show.
+            seed: Seed of the resolution (without ``reasoner``).
+            host: Interface to listen on.
+            port: TCP port (0: a free one; a taken one: the next free one).
+            reasoner: Resolve with this reasoner (default: a new one on this world).
+
+        Returns:
+            The running :class:`~spatial_designators.viewer.Viewer`: its ``url`` to open, and
+            ``close()`` (or a ``with`` block) to stop it. In Jupyter it displays as the viewer.
+
+        Raises:
+            ViewerUnavailableError: viser is not installed.
+            InvalidInputError: a malformed designator, bad ``n`` or port.
+        """
+        from .. import viewer  # not at module level: optional, and it imports world/
+
+        viewer.import_viser()  # fail before any work when the extra is missing
+        scene = viewer.viewer_scene(self, designator, n=n, seed=seed, reasoner=reasoner)
+        return viewer.Viewer(scene, host=host, port=port)
 
     # --- environments and surfaces (environments.py) ---------------------------------------
     def add_environment(
