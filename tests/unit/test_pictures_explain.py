@@ -268,6 +268,67 @@ def test_camera_looks_from_beyond_the_table_and_frames_it(world: World) -> None:
     assert np.linalg.norm(eye[:2] - [rx, ry]) > np.linalg.norm(eye[:2] - [cx, cy])
 
 
+CABINET_URDF = """<?xml version="1.0"?>
+<robot name="cabinet">
+  <link name="cabinet">
+    <collision><origin xyz="0 0 0.8"/><geometry><box size="0.8 0.2 1.6"/></geometry></collision>
+    <visual><origin xyz="0 0 0.8"/><geometry><box size="0.8 0.2 1.6"/></geometry></visual>
+  </link>
+</robot>
+"""
+
+
+def eye_of(world: World, view) -> np.ndarray:
+    matrix = pybullet.computeViewMatrixFromYawPitchRoll(
+        list(view.target_in_world),
+        view.distance_m,
+        view.yaw_deg,
+        view.pitch_deg,
+        0.0,
+        2,
+        physicsClientId=world.client_id,
+    )
+    v = np.array(matrix).reshape(4, 4).T
+    return -v[:3, :3].T @ v[:3, 3]
+
+
+def test_camera_looks_over_a_cabinet_that_stands_in_its_way(tmp_path: Path) -> None:
+    """walled_room.urdf: table top x [-0.5, 0.5] y [0.2, 0.8] m at 0.75 m; the PR2 south of
+    it, so the camera is north; a 1.6 m cabinet stands north of the table, y [0.95, 1.15] m.
+    Every ray from the camera to the table's corners (2 cm in) and centre must hit the top."""
+    data = Path(__file__).resolve().parent.parent / "data" / "issue13"
+    (tmp_path / "cabinet.urdf").write_text(CABINET_URDF)
+    scene = {
+        "environment": str(data / "walled_room.urdf"),
+        "robot": {"type": "pr2", "base": [0.0, -0.5, math.pi / 2]},
+        "object_types": {"cabinet": {"urdf": "cabinet.urdf"}},
+        "objects": [{"name": "cabinet-1", "type": "cabinet", "position": [0.0, 1.05, 0.0]}],
+    }
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    points = [(x, y, 0.745) for x in (-0.48, 0.48) for y in (0.22, 0.78)] + [(0.0, 0.5, 0.745)]
+    with load_scene(tmp_path / "scene.json") as w:
+        table = w.surface("room_table_surface")
+        view = table_camera(w, table)
+        eye = eye_of(w, view)
+        assert eye[1] > 0.8  # still beyond the table, seen from the robot
+        hits = pybullet.rayTestBatch(
+            [eye.tolist()] * len(points), points, physicsClientId=w.client_id
+        )
+        env = [
+            b
+            for b in range(pybullet.getNumBodies(physicsClientId=w.client_id))
+            if pybullet.getBodyInfo(b, physicsClientId=w.client_id)[1] == b"walled_room"
+        ]
+        for hit, point in zip(hits, points, strict=True):
+            assert hit[0] == env[0], (point, hit)
+            name = pybullet.getJointInfo(hit[0], hit[1], physicsClientId=w.client_id)[12]
+            assert name == b"room_table_surface", (point, name)
+        # without the cabinet the usual 40 degrees look down is clear: the cabinet made it steeper
+        w.remove_object("cabinet-1")
+        assert table_camera(w, table).pitch_deg == -40.0
+        assert view.pitch_deg < -40.0
+
+
 def test_stage_pictures_mark_where_the_object_was_put(tmp_path: Path) -> None:
     """A stage picture of the scenario marks the pose its object was placed at (cyan)."""
     import cv2

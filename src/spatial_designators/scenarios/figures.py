@@ -389,10 +389,23 @@ def _text(
     colour: tuple[int, int, int] = _INK,
     halo: bool = False,
 ) -> None:
+    """Write ``text`` with its baseline's left end at ``org`` (pixels).
+
+    ``halo``: on a light box (white at 75 %, 2 px round the text) so it reads over any colour.
+    A box, not a thick white outline: an outline's strokes stick out beyond the letters and
+    read as a stray character after the last one.
+    """
     import cv2
 
     if halo:
-        cv2.putText(image, text, org, cv2.FONT_HERSHEY_SIMPLEX, size, _WHITE, 3, cv2.LINE_AA)
+        (w, h), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, size, 1)
+        x0, y0 = max(org[0] - 2, 0), max(org[1] - h - 2, 0)
+        x1 = min(org[0] + w + 2, image.shape[1])
+        y1 = min(org[1] + base + 1, image.shape[0])
+        if x1 > x0 and y1 > y0:
+            patch = image[y0:y1, x0:x1]
+            light = np.full_like(patch, 255)
+            image[y0:y1, x0:x1] = cv2.addWeighted(patch, 0.25, light, 0.75, 0.0)
     cv2.putText(image, text, org, cv2.FONT_HERSHEY_SIMPLEX, size, colour, 1, cv2.LINE_AA)
 
 
@@ -432,8 +445,12 @@ def _mark_poses(
         cv2.arrowedLine(plot, c, tip, POSE_COLOUR, 2, cv2.LINE_AA, 0, 0.4)
         cv2.circle(plot, c, 6, _BLACK, -1, cv2.LINE_AA)
         cv2.circle(plot, c, 5, POSE_COLOUR, -1, cv2.LINE_AA)
+    # poses on one pixel (a yaw tried at +-10 degrees: one position) share one label "1,2,3"
+    groups: dict[tuple[int, int], tuple[float, list[str]]] = {}
     for (x, y, _, yaw), label in zip(points, labels, strict=True):
-        c = _to_plot(x, y, bounds, scale)
+        groups.setdefault(_to_plot(x, y, bounds, scale), (yaw, []))[1].append(label)
+    for c, (yaw, names) in groups.items():
+        label = ",".join(names)
         w, h = _text_size(label)
         cos, sin = math.cos(yaw), math.sin(yaw)
         # centred behind the arrow, clear of the dot (radius 6): half the text's extent along

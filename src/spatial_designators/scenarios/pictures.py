@@ -187,12 +187,16 @@ def table_camera(
     size_px: tuple[int, int] = (640, 480),
     margin: float = 0.08,
 ) -> CameraView:
-    """A view of the whole ``table`` from the side opposite the robot's base.
+    """A view of the whole ``table`` from the side opposite the robot's base, unobstructed.
 
     The camera looks at the table's centre from beyond it, as seen from the robot (without a
     robot: from -y), down at ``pitch_deg``, just far enough that the four corners of the
     table's rectangle are in the picture, ``margin`` of its width and height inside the edges.
-    So the robot is behind the table, never between the camera and it.
+    So the robot is behind the table, never between the camera and it. When anything else
+    stands between the camera and the table top (a wall, a cabinet, a lamp: a ray from the
+    camera to a 5 x 5 lattice over the top hits something outside the table's footprint or
+    more than 0.3 m above it, see :func:`blocked_rays`), the camera looks down more steeply,
+    10 degrees at a time up to -85; if no pitch is clear, the one with the fewest blocked rays.
     """
     corners_xy = np.asarray(table.corners_xy_in_world(), dtype=float)
     lo, hi = corners_xy.min(axis=0), corners_xy.max(axis=0)
@@ -205,11 +209,34 @@ def table_camera(
         if float(np.hypot(*d)) > 1e-6:
             away = d / float(np.hypot(*d))
     yaw_deg = math.degrees(math.atan2(float(away[0]), float(-away[1])))
-    box = np.array([[lo[0], lo[1], z], [hi[0], lo[1], z], [hi[0], hi[1], z], [lo[0], hi[1], z]])
+    best: tuple[int, CameraView] | None = None
+    pitch = min(float(pitch_deg), -5.0)
+    while True:
+        view = _framing(table, (cx, cy, z), yaw_deg, pitch, size_px, margin)
+        blocked = blocked_rays(world, table, view)
+        if best is None or blocked < best[0]:
+            best = (blocked, view)
+        if blocked == 0 or pitch <= -85.0:
+            return best[1]
+        pitch = max(pitch - 10.0, -85.0)
+
+
+def _framing(
+    table: Surface,
+    target: tuple[float, float, float],
+    yaw_deg: float,
+    pitch_deg: float,
+    size_px: tuple[int, int],
+    margin: float,
+) -> CameraView:
+    """The nearest view at this yaw and pitch with the table's corners ``margin`` inside."""
+    corners_xy = np.asarray(table.corners_xy_in_world(), dtype=float)
+    z = target[2]
+    box = np.column_stack([corners_xy, np.full(len(corners_xy), z)])
     width, height = size_px
     distance = 0.3
     while True:
-        view = CameraView((cx, cy, z), distance, yaw_deg, pitch_deg)
+        view = CameraView(target, distance, yaw_deg, pitch_deg)
         uv = project(view, box, size_px)
         inside = (
             np.isfinite(uv).all()
@@ -221,6 +248,43 @@ def table_camera(
         if inside or distance > 50.0:
             return view
         distance *= 1.05
+
+
+#: What may stand on a table in front of its top without hiding it (cups, bottles), m.
+TABLE_CLUTTER_HEIGHT_M = 0.3
+
+
+def blocked_rays(world: World, table: Surface, view: CameraView) -> int:
+    """How many rays from the camera to a 5 x 5 lattice over the table top are blocked.
+
+    A ray is blocked when the first thing it hits lies outside the table's footprint (2 cm
+    slack) or more than :data:`TABLE_CLUTTER_HEIGHT_M` above its top: a wall, a cabinet or the
+    robot, not the tableware on the table. Uses pybullet's ray test on the collision shapes.
+    """
+    import pybullet
+
+    corners = np.asarray(table.corners_xy_in_world(), dtype=float)
+    # the lattice over the table's rectangle, 5 % inside its corners (on the top itself)
+    s = np.linspace(0.05, 0.95, 5)
+    a, b = np.meshgrid(s, s)
+    origin, e1, e2 = corners[0], corners[1] - corners[0], corners[3] - corners[0]
+    xy = origin + a.reshape(-1, 1) * e1 + b.reshape(-1, 1) * e2
+    z = float(table.top_z_m)
+    # on the top itself (a round table's bounding rectangle has corners off the table)
+    targets = [(float(x), float(y), z - 0.005) for x, y in xy if table.contains_xy(x, y)]
+    if not targets:
+        return 0
+    eye = eye_in_world(view)
+    hits = pybullet.rayTestBatch([eye] * len(targets), targets, physicsClientId=world.client_id)
+    blocked = 0
+    for hit in hits:
+        if hit[0] < 0:
+            continue
+        hx, hy, hz = hit[3]
+        on_table = table.contains_xy(float(hx), float(hy), margin_m=-0.02)
+        if not on_table or hz > z + TABLE_CLUTTER_HEIGHT_M:
+            blocked += 1
+    return blocked
 
 
 def render_3d(
