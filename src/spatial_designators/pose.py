@@ -149,6 +149,8 @@ def yaw_from_quaternion(q: Sequence[float]) -> float:
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
+# pinocchio.Quaternion's product with the conversion from and to tuples: 3.6-3.7 us against
+# 0.91-0.94 us here; scipy's Rotation 36 us (bench/dependencies.py).
 def quaternion_multiply(a: Sequence[float], b: Sequence[float]) -> Quaternion:
     """Return the Hamilton product ``a * b`` of two ``(x, y, z, w)`` quaternions."""
     ax, ay, az, aw = (float(v) for v in a)
@@ -273,6 +275,13 @@ class Pose:
         m[:3, 3] = self.position
         return m
 
+    # Neither pinocchio nor scipy here (bench/dependencies.py, one pose per call, the common
+    # case): pinocchio's SE3 product takes 0.6 us, but converting our checked Pose to an SE3 and
+    # back makes `@` 8.8-9.1 us against 12.0-12.4 us here (inverse 7.7 vs 11.8-11.9 us), a
+    # saving of 1.6-2.2 % of a 4-set table setting, while importing pinocchio into the core
+    # (costmaps, logic, this module) costs 64-67 ms more; scipy's Rotation is slower than this
+    # code in every case (`@` with the conversion: 59-60 us). The formulas below on Python
+    # floats instead of 3x3 arrays gain more than pinocchio: `@` 7.0 us, inverse 6.0-6.1 us.
     def inverse(self) -> Pose:
         """Return the inverse transform."""
         q_inv = quaternion_conjugate(self.orientation)

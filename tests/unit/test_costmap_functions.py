@@ -218,6 +218,23 @@ def test_dilate_disc_is_an_exact_centred_disc(radius: float) -> None:
     np.testing.assert_array_equal(dilate_disc(occ, radius), brute_dilation(occ, radius))
 
 
+@pytest.mark.parametrize("path", ["opencv", "numpy"])
+def test_dilate_disc_matches_brute_force_on_rim_radii(path: str, monkeypatch) -> None:
+    """Radii exactly on cell distances (sqrt of integers) keep the rim cells, on both paths
+    (opencv up to a radius of 724 cells, the numpy passes above)."""
+    from spatial_designators.costmaps import morphology
+
+    if path == "numpy":
+        monkeypatch.setattr(morphology, "_OPENCV_MAX_RADIUS_SQUARED", -1.0)
+    rng = np.random.default_rng(7)
+    for k in range(40):
+        occ = rng.random((int(rng.integers(1, 40)), int(rng.integers(1, 40)))) < 0.05
+        radius = math.sqrt(int(rng.integers(0, 400))) if k % 2 else float(rng.uniform(0, 20))
+        np.testing.assert_array_equal(
+            dilate_disc(occ, radius), brute_dilation(occ, radius), err_msg=f"radius {radius}"
+        )
+
+
 def test_dilate_disc_radius_three_cells_is_symmetric() -> None:
     """The disc of radius 3 is centred: 29 cells, symmetric under flips."""
     occ = np.zeros((9, 9), bool)

@@ -17,6 +17,18 @@ scales, masses, inertias, joint axes, limits and dynamics) must be finite, lengt
 :data:`~spatial_designators.world.geometry.MAX_MODEL_LENGTH_M` in magnitude and joint axes not
 zero. Each violation is a :class:`~spatial_designators.errors.ModelLoadError` naming the file and
 the link or joint.
+
+Why this reader and not yourdfpy (issue 17, ``bench/dependencies.py``, medians of two runs):
+yourdfpy checks none of the above. It loads a link with two parents, a joint cycle, two roots,
+NaN and 1e308 sizes and Latin-1 text, silently recovers from malformed XML (lxml ``recover``)
+and fails on a nameless link or a box without size with a bare ``KeyError``. Every check here
+would still run, so its parse comes on top: these checks + ``yourdfpy.URDF.load`` (no scene,
+no meshes) + building this model from its objects take 1.6-1.7x :func:`read_urdf` (kitchen
+3.9-4.1 ms vs 2.5-2.6 ms; PR2 22-24 ms vs 14-15 ms), the extra being 7 % of a warm
+``load_scene`` of the kitchen and 18-19 % of one with the PR2; and its first import (trimesh,
+lxml) takes 470-530 ms, 14-16x a first ``load_scene`` of the kitchen. Its ``filename_handler``
+is not even called when meshes are not loaded, so ``package://`` would still be
+:func:`resolve_uri`.
 """
 
 from __future__ import annotations

@@ -13,6 +13,12 @@ import numpy as np
 from ..grid import Grid
 from ..workspace import Workspace
 
+# Not cv2.circle / cv2.fillConvexPoly on a mask (bench/dependencies.py, a 6 m x 6 m room at
+# 1 cm): drawing and one multiply take 177-198 us against 341-402 us here, but cv2 also marks
+# the cells a shape's outline touches: 236 of 31,417 cells differ on a 1 m disc, 282 of 20,000
+# on a yawed 2 x 1 m box, all outside by the cell-centre rule that every cost function and
+# validator shares.
+
 _LOOP_ROWS = 4  # up to this many rows, slicing row by row beats building a mask
 
 

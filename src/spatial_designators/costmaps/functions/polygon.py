@@ -176,6 +176,11 @@ class PolygonCost(CostFunction):
 
         With ``invert``, ``inside`` is the complement on those rows (rows outside stay 1).
         """
+        # Not cv2.fillPoly (bench/dependencies.py, 1 cm cells): it is 8x faster (11-12 us vs
+        # 99-104 us on a yawed 2 x 1 m table) but also fills the cells its outline touches: 143
+        # of 20,000 cells differ there (367 on an L with a hole), all outside by the cell-centre
+        # rule that the validators and samplers share. Masks are cached per window: the 13 of a
+        # 4-set table setting cost 1.2-1.3 ms, 0.1 % of it.
         t = np.sort(self._crossings(grid.ys), axis=1)  # (rows, edges), inf last
         n = grid.cols
         # First column whose centre is >= t (searching the centre vector itself).
