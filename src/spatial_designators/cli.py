@@ -2,7 +2,8 @@
 
 Subcommands import their layers lazily so ``--help`` and ``--version`` stay fast. Exit codes:
 0 success, 2 bad input (message on stderr), 3 a designator could not be resolved (``arrange``:
-the arrangement cannot be met), 130 interrupted (Ctrl-C: one line on stderr, no traceback).
+the arrangement cannot be met; ``batch``: some job failed), 130 interrupted (Ctrl-C: one line on
+stderr, no traceback; ``view`` ends with Ctrl-C and exits 0).
 
 While a command runs, file descriptor 1 points away from the real standard output and
 ``sys.stdout`` at a copy of it, so stdout holds only what the command prints (``--json`` output
@@ -436,6 +437,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--seconds", type=_positive_float, help="serve this long, then exit (default: until Ctrl-C)"
     )
     view.set_defaults(handler=_cmd_view, sampler="auto")
+    from .batch.cli import add_batch_command  # light: the batch layers load when it runs
+
+    add_batch_command(sub, _HelpFormatter)
     ts = sub.add_parser(
         "table-setting",
         help="set a table for N in projection (the thesis scenario) and report every placement",

@@ -79,6 +79,10 @@ def test_every_parser_shows_defaults(capsys):
         text = help_text(capsys, command)
         if command != "inspect":
             assert "(default: 0)" in text, command  # --seed
+    assert "(default: 8080)" in help_text(capsys, "view")  # --port
+    assert "(default: 127.0.0.1)" in help_text(capsys, "view")
+    batch = " ".join(help_text(capsys, "batch").split())
+    assert "--workers" in batch and "default" in batch
 
 
 def test_quiet_and_verbose_together_are_refused(capsys):

@@ -1,0 +1,181 @@
+"""The process-pool backend: jobs on :class:`concurrent.futures.ProcessPoolExecutor` workers.
+
+Workers are started with the ``spawn`` method (a fresh interpreter: no pybullet client,
+lock or thread of the parent is copied, which ``fork`` would do) and keep running for the
+whole batch; each holds its own :class:`~.worker.WorldCache`. Start-up (the imports, ~0.5 s)
+is paid once per worker; a world once per worker and scene. At most two jobs per worker are
+in flight, so a worker never waits for the parent between jobs.
+
+A worker process that dies (a crash in native code, killed from outside) breaks the executor:
+the jobs that were in flight are then run again one at a time in a fresh one-worker pool, so
+the job that kills its worker is found and gets an error result (the others their normal
+one), and the batch goes on in a new pool. Workers that die before they are ready (their
+initializer failed) are the batch's failure, not a job's: :class:`WorkerStartError`.
+
+Ctrl-C: a terminal's Ctrl-C reaches the workers too and interrupts their jobs (the worlds'
+guards keep them whole); a ``SIGINT`` sent to the parent alone is forwarded to its workers.
+Either way the parent cancels the queued jobs, waits for the workers to exit (they close their
+worlds) and raises :class:`KeyboardInterrupt`; interrupted jobs yield no reply.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import signal
+from collections import deque
+from collections.abc import Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+
+from ..errors import SpatialDesignatorError
+from .jobs import Job
+from .tasks import Outcome
+from .worker import NativeOutput, Reply, init_process, run_in_process
+
+#: Jobs in flight per worker: one running, one waiting in its queue.
+JOBS_IN_FLIGHT_PER_WORKER = 2
+
+CRASH_MESSAGE = (
+    "the worker process died while running this job (a crash in native code, or killed from "
+    "outside); it was run alone to be sure"
+)
+
+
+class WorkerStartError(SpatialDesignatorError):
+    """The pool's worker processes exit before they are ready (the batch cannot run).
+
+    Typical cause: a script that starts a batch without an ``if __name__ == "__main__":``
+    guard (spawned workers import the main module). The workers' own errors are on stderr.
+    """
+
+    def __init__(self) -> None:
+        super().__init__(
+            "the batch's worker processes exit before they are ready (see their errors above); "
+            "a script that runs a batch needs an if __name__ == '__main__': guard, since the "
+            "spawned workers import it"
+        )
+
+
+class _Pool:
+    """One executor and the jobs in flight on it (not shareable between threads)."""
+
+    def __init__(
+        self, workers: int, native_output: NativeOutput, max_worlds: int, depth: int
+    ) -> None:
+        context = multiprocessing.get_context("spawn")
+        self._pid_queue = context.SimpleQueue()
+        self._pids: set[int] = set()
+        self.executor = ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=context,
+            initializer=init_process,
+            initargs=(native_output, max_worlds, self._pid_queue),
+        )
+        self.depth = depth
+        self.running: dict[Future[Reply | None], Job] = {}
+        #: The jobs that were in flight when the executor broke (empty: it did not).
+        self.suspects: list[Job] = []
+
+    def replies(self, pending: deque[Job]) -> Iterator[tuple[Job, Reply]]:
+        """Run ``pending`` (taken from its left) and yield replies as they come.
+
+        Ends early when the executor breaks (:attr:`suspects` then holds the jobs in flight).
+
+        Raises:
+            KeyboardInterrupt: a worker's job was interrupted (Ctrl-C).
+        """
+        while pending or self.running:
+            while pending and len(self.running) < self.depth:
+                job = pending.popleft()
+                try:
+                    future = self.executor.submit(run_in_process, job)
+                except BrokenProcessPool:
+                    pending.appendleft(job)
+                    break
+                self.running[future] = job
+            if not self.running:  # broken before anything was submitted
+                self.suspects = [pending.popleft()]
+                return
+            done, _ = wait(self.running, return_when=FIRST_COMPLETED)
+            broken = any(isinstance(f.exception(), BrokenProcessPool) for f in done)
+            if broken:  # every future in flight fails at once: collect them all
+                done, _ = wait(self.running)
+            for future in sorted(done, key=lambda f: self.running[f].line):
+                job = self.running.pop(future)
+                error = future.exception()
+                if isinstance(error, BrokenProcessPool):
+                    self.suspects.append(job)
+                    continue
+                if error is not None:  # e.g. a job that cannot be pickled
+                    name = type(error).__name__
+                    yield job, Reply(Outcome([], f"{name}: {error}", {"error_type": name}), 0.0)
+                    continue
+                reply = future.result()
+                if reply is None:
+                    raise KeyboardInterrupt
+                yield job, reply
+            if self.suspects:
+                return
+
+    def close(self, *, interrupted: bool) -> None:
+        """Cancel what is queued, interrupt running jobs if ``interrupted``, wait for exit."""
+        if interrupted:
+            for future in self.running:
+                future.cancel()
+            self._forward_sigint()
+        self.executor.shutdown(wait=True, cancel_futures=True)
+        self.running.clear()
+
+    def started(self) -> bool:
+        """Whether a worker of this pool got ready (its initializer reported its pid)."""
+        with contextlib.suppress(OSError, EOFError):
+            while not self._pid_queue.empty():
+                self._pids.add(self._pid_queue.get())
+        return bool(self._pids)
+
+    def _forward_sigint(self) -> None:
+        """Send ``SIGINT`` to this pool's workers (only they: their pids were reported)."""
+        self.started()
+        for pid in self._pids:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGINT)
+
+
+def process_replies(
+    jobs: Iterable[Job], workers: int, native_output: NativeOutput, max_worlds: int
+) -> Iterator[tuple[Job, Reply]]:
+    """Run ``jobs`` on ``workers`` spawned processes; yield ``(job, reply)`` as they finish."""
+    pending = deque(jobs)
+    while pending:
+        pool = _Pool(workers, native_output, max_worlds, JOBS_IN_FLIGHT_PER_WORKER * workers)
+        finished = False
+        try:
+            yield from pool.replies(pending)
+            finished = True
+        finally:
+            pool.close(interrupted=not finished)
+        if pool.suspects and not pool.started():
+            raise WorkerStartError
+        if pool.suspects:
+            yield from _one_at_a_time(pool.suspects, native_output, max_worlds)
+
+
+def _one_at_a_time(
+    suspects: list[Job], native_output: NativeOutput, max_worlds: int
+) -> Iterator[tuple[Job, Reply]]:
+    """Run jobs one by one in one-worker pools: the one that kills its worker gets an error."""
+    pending = deque(suspects)
+    while pending:
+        pool = _Pool(1, native_output, max_worlds, 1)
+        finished = False
+        try:
+            yield from pool.replies(pending)
+            finished = True
+        finally:
+            pool.close(interrupted=not finished)
+        if pool.suspects and not pool.started():
+            raise WorkerStartError
+        for job in pool.suspects:
+            yield job, Reply(Outcome([], CRASH_MESSAGE, {"error_type": "WorkerDied"}), 0.0)
