@@ -26,7 +26,6 @@ thread and only moves nodes of the scene it was given (the world is never touche
 from __future__ import annotations
 
 import contextlib
-import io
 import logging
 import math
 import threading
@@ -37,7 +36,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .errors import DesignatorResolutionError, InvalidInputError, SpatialDesignatorError
-from .pose import Pose
+from .pose import Pose, rotation_matrix
 from .typing import Vector3
 from .world.scene_meshes import BodyMesh, scene_meshes
 
@@ -70,7 +69,7 @@ class ViewerUnavailableError(SpatialDesignatorError):
     """The optional viewer extra (viser) is not installed."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class HeightField:
     """A costmap as a coloured triangle mesh: value -> height and colour (inferno).
 
@@ -91,7 +90,7 @@ class HeightField:
     base_z_m: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ViewerScene:
     """Everything a viewer shows (see the module docstring); plain data, no viser.
 
@@ -159,11 +158,13 @@ def viewer_scene(
             from .reasoner import SpatialReasoner
 
             reasoner = SpatialReasoner(world, seed=seed)
+        elif reasoner.world is not world:
+            raise InvalidInputError("the reasoner works on another world than the one shown")
         desig = reasoner.location(designator) if isinstance(designator, str) else designator
         notes: list[str] = []
-        field = None
+        costmap = None
         try:
-            field = height_field(reasoner.costmap(designator))
+            costmap = reasoner.costmap(designator)
         except DesignatorResolutionError as e:
             notes.append(f"no costmap: {e}")
         solutions: Sequence[Placement] = ()
@@ -172,8 +173,10 @@ def viewer_scene(
         except DesignatorResolutionError as e:
             notes.append(f"no solution: {e}")
         poses = tuple(p.pose_in_world for p in solutions)
-        if field is not None and poses:  # the height field's base just above the placements
-            field = _lifted(field, min(p.position[2] for p in poses))
+        placed = _placed_shapes(world, desig)
+        field = None
+        if costmap is not None:
+            field = height_field(costmap, _base_z(world, costmap, poses, placed))
         look_at, position = _camera(world, poses[0] if poses else _peak(field))
         return ViewerScene(
             meshes,
@@ -181,7 +184,7 @@ def viewer_scene(
             costmap=field,
             solutions=poses,
             supports=tuple(p.support for p in solutions),
-            placed=_placed_shapes(world, desig),
+            placed=placed,
             note="; ".join(notes),
             camera_look_at=look_at,
             camera_position=position,
@@ -228,13 +231,15 @@ def _camera(world: World, target: Pose | Vector3 | None) -> tuple[Vector3, Vecto
     return (cx, cy, z), (cx + away[0] * horizontal, cy + away[1] * horizontal, z + up)
 
 
-def height_field(costmap: LocationCostmap, base_z_m: float | None = None) -> HeightField | None:
+def height_field(costmap: LocationCostmap, base_z_m: float = 0.0) -> HeightField | None:
     """The costmap's window as a :class:`HeightField`; None when it is zero everywhere.
+
+    Each axis is max-pooled to at most :data:`HEIGHT_FIELD_CELLS` cells (a peak is never
+    lost), and a ring of zeros is added round the window, so a window one cell wide has faces.
 
     Args:
         costmap: The costmap (its matrix is computed if needed).
-        base_z_m: The height of value 0, m. Default: the lowest height the costmap's height
-            generators give at its best cell, else 0 (the floor).
+        base_z_m: The height of value 0, m (the top the objects rest on; default the floor).
     """
     import cv2
 
@@ -243,19 +248,25 @@ def height_field(costmap: LocationCostmap, base_z_m: float | None = None) -> Hei
     if not (peak > 0.0 and math.isfinite(peak)):
         return None
     window = costmap.window
-    xs, ys = np.asarray(window.xs, dtype=float), np.asarray(window.ys, dtype=float)
-    if base_z_m is None:
-        best_row, best_col = np.unravel_index(int(np.argmax(values)), values.shape)
-        heights = costmap.heights(float(xs[best_col]), float(ys[best_row]))
-        base_z_m = min(heights) if heights else 0.0
-    step = max(1, -(-max(values.shape) // HEIGHT_FIELD_CELLS))
-    if step > 1:  # max-pool blocks of step x step cells
-        rows, cols = -(-values.shape[0] // step), -(-values.shape[1] // step)
-        padded = np.zeros((rows * step, cols * step), dtype=np.float32)
-        padded[: values.shape[0], : values.shape[1]] = values
-        values = padded.reshape(rows, step, cols, step).max(axis=(1, 3))
-        xs = xs[0] + (np.arange(cols) * step + 0.5 * (step - 1)) * window.resolution_m
-        ys = ys[0] + (np.arange(rows) * step + 0.5 * (step - 1)) * window.resolution_m
+    res = window.resolution_m
+    axes = []
+    for axis, centres in ((0, window.ys), (1, window.xs)):
+        n = values.shape[axis]
+        step = max(1, -(-n // HEIGHT_FIELD_CELLS))
+        blocks = -(-n // step)
+        if step > 1:  # max-pool blocks of step cells along this axis
+            pad = [(0, 0), (0, 0)]
+            pad[axis] = (0, blocks * step - n)
+            padded = np.pad(values, pad)
+            shape = (
+                (blocks, step, values.shape[1]) if axis == 0 else (values.shape[0], blocks, step)
+            )
+            values = padded.reshape(shape).max(axis=axis + 1)
+        first = float(centres[0])
+        mid = first + (np.arange(blocks) * step + 0.5 * (step - 1)) * res
+        axes.append(np.concatenate([[mid[0] - step * res], mid, [mid[-1] + step * res]]))
+    values = np.pad(values, 1)  # the ring of zeros
+    ys, xs = axes
     rows, cols = values.shape
     gx, gy = np.meshgrid(xs, ys)
     gz = base_z_m + HEIGHT_FIELD_LIFT_M + values / peak * HEIGHT_FIELD_M
@@ -272,11 +283,43 @@ def height_field(costmap: LocationCostmap, base_z_m: float | None = None) -> Hei
     return HeightField(vertices, faces, np.ascontiguousarray(colors), peak, float(base_z_m))
 
 
-def _lifted(field: HeightField, base_z_m: float) -> HeightField:
-    """``field`` with value 0 at ``base_z_m`` instead."""
-    shifted = field.vertices_in_world.copy()
-    shifted[:, 2] += np.float32(base_z_m - field.base_z_m)
-    return HeightField(shifted, field.faces, field.colors, field.peak, base_z_m)
+def _base_z(
+    world: World,
+    costmap: LocationCostmap,
+    poses: Sequence[Pose],
+    placed: Sequence[BodyMesh],
+) -> float:
+    """The height of the costmap's value 0: the top the solutions rest on, m.
+
+    The lowest point of the placed object's shapes at the solutions; without its shapes, the
+    top of the surface under the first solution; without a solution, the top of the surface
+    under the costmap's best cell (else 0, the floor). Not a pose's height: an object's frame
+    is often at its centre, above the table.
+    """
+    if poses and placed:
+        return min(
+            float((pose @ shape.pose_in_world).position[2] + _lowest_z(shape, pose))
+            for pose in poses
+            for shape in placed
+        )
+    if poses:
+        x, y, z = poses[0].position
+    else:
+        values = costmap.window_matrix
+        if values.size == 0:
+            return 0.0
+        r, c = np.unravel_index(int(np.argmax(values)), values.shape)
+        x, y, z = float(costmap.window.xs[c]), float(costmap.window.ys[r]), math.inf
+    surface = world.surface_below(x, y, z + 0.02)
+    if surface is not None:
+        return float(surface.top_z_m)
+    return float(z) if poses else 0.0
+
+
+def _lowest_z(shape: BodyMesh, pose: Pose) -> float:
+    """The lowest vertex of ``shape`` with the object at ``pose``, below the shape's frame, m."""
+    rotation = rotation_matrix((pose @ shape.pose_in_world).orientation)
+    return float((shape.vertices_in_shape.astype(float) @ rotation[2]).min())
 
 
 def _placed_shapes(world: World, designator: LocationDesignator) -> tuple[BodyMesh, ...]:
@@ -324,13 +367,16 @@ class Viewer:
             ViewerUnavailableError: viser is not installed.
             InvalidInputError: a port outside 0..65535.
         """
-        if not (isinstance(port, int) and 0 <= port <= 65535):
+        if isinstance(port, bool) or not (isinstance(port, int) and 0 <= port <= 65535):
             raise InvalidInputError(f"port must be an integer in 0..65535, got {port!r}")
         viser = import_viser()
+        port = free_port(host, port)
         self.scene = scene
         self._closed = threading.Event()
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
         self._handles: dict[str, Any] = {}
+        self._slider: Any = None
+        self._selected = 0
         with _quiet():  # viser prints a banner with rich; the caller prints the URL it wants
             self._server = viser.ViserServer(host=host, port=port, verbose=False)
         try:
@@ -349,6 +395,8 @@ class Viewer:
         """The address to open in a browser."""
         host = self._server.get_host()
         shown = "localhost" if host in ("127.0.0.1", "0.0.0.0", "::", "") else host
+        if ":" in shown:  # an IPv6 address
+            shown = f"[{shown}]"
         return f"http://{shown}:{self.port}"
 
     @property
@@ -381,12 +429,24 @@ class Viewer:
         """Show solution ``index`` (from 1) as the selected one (the slider does the same).
 
         Raises:
-            InvalidInputError: there is no such solution.
+            InvalidInputError: there is no such solution, or the viewer is closed.
         """
+        import operator
+
         count = len(self.scene.solutions)
-        if not (isinstance(index, int) and 1 <= index <= count):
+        try:
+            number = None if isinstance(index, bool) else operator.index(index)
+        except TypeError:
+            number = None
+        if number is None or not 1 <= number <= count:
             raise InvalidInputError(f"solution index must be in 1..{count}, got {index!r}")
+        index = number
         with self._lock:
+            if self.closed:
+                raise InvalidInputError("the viewer is closed")
+            if index == self._selected:
+                return
+            self._selected = index
             pose = self.scene.solutions[index - 1]
             for k, shape in enumerate(self.scene.placed):
                 handle = self._handles.get(f"/selected/{k}")
@@ -401,6 +461,8 @@ class Viewer:
                 frame = self._handles.get(f"/solutions/{i}")
                 if frame is not None:
                     frame.axes_length = FRAME_AXES_M * (2.0 if i == index else 1.0)
+            if self._slider is not None and int(self._slider.value) != index:
+                self._slider.value = index  # every browser shows the same selection
 
     def wait(self, timeout_s: float | None = None) -> bool:
         """Block until :meth:`close` (from another thread) or ``timeout_s``; True if closed.
@@ -412,10 +474,11 @@ class Viewer:
 
     def close(self) -> None:
         """Stop the server (idempotent); browsers lose the connection."""
-        if self._closed.is_set():
-            return
-        self._closed.set()
-        with _quiet():
+        with self._lock:  # a select() in progress ends first; later ones see the flag
+            if self._closed.is_set():
+                return
+            self._closed.set()
+        with _quiet():  # outside the lock: stopping waits for viser's callbacks
             self._server.stop()
 
     def __enter__(self) -> Viewer:
@@ -508,6 +571,7 @@ class Viewer:
         count = len(scene.solutions)
         if count > 1:
             slider = server.gui.add_slider("solution", min=1, max=count, step=1, initial_value=1)
+            self._slider = slider
 
             @slider.on_update
             def _(_event: Any) -> None:
@@ -528,12 +592,53 @@ def import_viser() -> Any:
 
 @contextlib.contextmanager
 def _quiet() -> Iterator[None]:
-    """Keep viser's own prints (rich, on sys.stdout) out of the caller's output; log them."""
-    buffer = io.StringIO()
-    with contextlib.redirect_stdout(buffer):
+    """Keep viser's own prints (its banner, "Server stopped") off the terminal.
+
+    viser prints with rich's global console, from this thread and its server thread: that
+    console is made quiet meanwhile, not ``sys.stdout`` redirected, so what other code prints
+    is untouched.
+    """
+    import rich
+
+    console = rich.get_console()
+    before = console.quiet
+    console.quiet = True
+    try:
         yield
-    if buffer.getvalue().strip():
-        log.debug("viser: %s", buffer.getvalue().strip())
+    finally:
+        console.quiet = before
+
+
+def free_port(host: str, port: int) -> int:
+    """``port`` if ``host`` can listen on it, else the next free port (0: leave it to the OS).
+
+    Checked here because viser, when it cannot listen, waits for its server thread forever.
+
+    Raises:
+        InvalidInputError: the host is not a name or address of this machine, or no port from
+            ``port`` to 65535 is free.
+    """
+    import errno
+    import socket
+
+    if not isinstance(host, str) or not host:
+        raise InvalidInputError(f"host must be a host name or address, got {host!r}")
+    try:
+        family, kind, proto, _, address = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)[0]
+    except (socket.gaierror, UnicodeError, OverflowError) as e:
+        raise InvalidInputError(f"cannot listen on {host!r}: {e}") from None
+    for candidate in range(port, 65536) if port else (0,):
+        try:
+            with socket.socket(family, kind, proto) as probe:
+                probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+                probe.bind((address[0], candidate, *address[2:]))
+            return candidate
+        except OSError as e:
+            if e.errno != errno.EADDRINUSE:
+                raise InvalidInputError(
+                    f"cannot listen on {host}:{candidate}: {e.strerror or e}"
+                ) from None
+    raise InvalidInputError(f"no free port on {host} from {port} to 65535")
 
 
 def _wxyz(pose: Pose) -> tuple[float, float, float, float]:

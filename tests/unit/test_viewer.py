@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -215,7 +216,7 @@ def test_the_costmap_height_field_lies_right_of_the_plate_on_the_table(scene):
     top = field.colors[int(np.argmax(v[:, 2]))]
     assert top[0] > 230 and top[1] > 230  # inferno's brightest: pale yellow
     assert field.faces.max() < len(v)
-    assert field.base_z_m == pytest.approx(TABLE_TOP + FORK_HALF_HEIGHT, abs=2e-3)
+    assert field.base_z_m == pytest.approx(TABLE_TOP, abs=2e-3)  # on the table, not mid-air
 
 
 def test_the_solutions_are_frames_right_of_the_plate_on_the_table(scene):
@@ -287,6 +288,123 @@ def test_a_bad_port_is_refused(port, capsys):
     assert "port" in capsys.readouterr().err
 
 
+WEDGE_OBJ = """# a closed wedge: x [0, 0.2], y [0, 0.1], z [0, 0.05] m, faces turning left outside
+v 0 0 0
+v 0.2 0 0
+v 0 0.1 0
+v 0 0 0.05
+v 0.2 0 0.05
+v 0 0.1 0.05
+f 1 3 2
+f 4 5 6
+f 1 2 5
+f 1 5 4
+f 1 4 6
+f 1 6 3
+f 2 3 6
+f 2 6 5
+"""
+WEDGE_VOLUME = 0.2 * 0.1 / 2 * 0.05
+
+
+def signed_volume(vertices: np.ndarray, faces: np.ndarray) -> float:
+    a, b, c = (vertices[faces[:, k]].astype(float) for k in range(3))
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def test_a_mesh_type_is_drawn_in_a_world_without_visual_shapes(tmp_path):
+    """Its collision shape is a hull made from vertices: there is no file to read."""
+    (tmp_path / "wedge.obj").write_text(WEDGE_OBJ)
+    scene = {
+        **scene_dict(),
+        "object_types": {"wedge": {"mesh": "wedge.obj"}},
+        "objects": [{"name": "wedge-1", "type": "wedge", "position": [-0.5, 0.8, 0.0]}],
+    }
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    for visual in (False, True):
+        with load_scene(tmp_path / "scene.json", visual_shapes=visual) as w:
+            (mesh,) = scene_meshes(w, names=["wedge-1"])
+        lo, hi = bounds(mesh)  # the wedge's points: x [0, 0.2], y [0, 0.1], z [0, 0.05]
+        assert lo == pytest.approx([-0.5, 0.8, 0.0], abs=1e-4), visual
+        assert hi == pytest.approx([-0.3, 0.9, 0.05], abs=1e-4), visual
+
+
+MIRRORED_URDF = """<?xml version="1.0"?>
+<robot name="mirrored">
+  <link name="mirrored">
+    <visual><geometry><mesh filename="wedge.obj" scale="-1 1 1"/></geometry></visual>
+    <collision><geometry><mesh filename="wedge.obj" scale="-1 1 1"/></geometry></collision>
+  </link>
+</robot>
+"""
+
+
+def test_a_mirrored_mesh_keeps_its_triangles_facing_out(tmp_path):
+    (tmp_path / "wedge.obj").write_text(WEDGE_OBJ)
+    (tmp_path / "mirrored.urdf").write_text(MIRRORED_URDF)
+    scene = {
+        **scene_dict(),
+        "object_types": {"mirrored": {"urdf": "mirrored.urdf"}},
+        "objects": [{"name": "m-1", "type": "mirrored", "position": [-0.5, 0.8, 0.0]}],
+    }
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    with load_scene(tmp_path / "scene.json") as w:
+        (mesh,) = scene_meshes(w, names=["m-1"])
+    # outward faces give + volume (inside out: -)
+    assert signed_volume(mesh.vertices_in_shape, mesh.faces) == pytest.approx(WEDGE_VOLUME, 1e-3)
+    assert mesh.vertices_in_shape[:, 0].min() == pytest.approx(-0.2, abs=1e-6)  # mirrored in x
+    assert mesh.faces.dtype == np.uint32 and mesh.vertices_in_shape.dtype == np.float32
+
+
+def test_unknown_body_names_are_refused(world):
+    with pytest.raises(UnknownNameError):
+        scene_meshes(world, names=["plate-1", "no-such-body"])
+
+
+class ThinCostmap:
+    """A costmap stand-in of one row of cells (what height_field reads)."""
+
+    def __init__(self, values: np.ndarray) -> None:
+        from spatial_designators.costmaps import Grid
+
+        self.window_matrix = values
+        self.window = Grid((0.0, 0.0), 0.01, values.shape)
+
+
+@pytest.mark.parametrize("shape", [(1, 7), (7, 1), (3, 500), (500, 3)])
+def test_a_thin_costmap_still_has_faces_and_keeps_its_peak(shape):
+    from spatial_designators.viewer import height_field
+
+    values = np.zeros(shape, np.float32)
+    values[shape[0] // 2, shape[1] // 2] = 2.0
+    values[0, 0] = 1.0
+    field = height_field(ThinCostmap(values), base_z_m=0.7)
+    assert field is not None and len(field.faces) > 0
+    v = field.vertices_in_world
+    top = v[np.argmax(v[:, 2])]
+    assert top[2] == pytest.approx(0.7 + HEIGHT_FIELD_LIFT_M + HEIGHT_FIELD_M, abs=1e-5)
+    # the peak's cell centre: (col + 0.5, row + 0.5) cells of 1 cm, within one pooled block
+    row, col = shape[0] // 2, shape[1] // 2
+    assert abs(top[0] - (col + 0.5) * 0.01) <= 0.01 * (-(-shape[1] // 240)) / 2 + 1e-6
+    assert abs(top[1] - (row + 0.5) * 0.01) <= 0.01 * (-(-shape[0] // 240)) / 2 + 1e-6
+
+
+def test_a_reasoner_of_another_world_is_refused(world):
+    from spatial_designators import SpatialReasoner
+
+    with load_scene(scene_dict()) as other, pytest.raises(InvalidInputError, match="another"):
+        viewer_scene(world, DESIGNATOR, reasoner=SpatialReasoner(other))
+
+
+def test_a_point_just_off_a_round_table_still_counts_as_over_it(world):
+    from spatial_designators.scenarios.pictures import _over_table
+
+    table = world.surface("round_table_surface")
+    x = TABLE_XY[0] + TABLE_R + 0.01  # 1 cm beyond the rim: tableware may hang over it
+    assert _over_table(table, x, TABLE_XY[1])
+    assert not _over_table(table, TABLE_XY[0] + TABLE_R + 0.05, TABLE_XY[1])
+
+
 # --- the server (viser) ---------------------------------------------------------------------------
 
 
@@ -339,6 +457,79 @@ def test_selecting_a_solution_moves_the_placed_fork_there(viewer, scene):
         viewer.node_pose("/no/such/node")
 
 
+def test_selection_takes_integers_only_and_follows_the_slider(viewer):
+    viewer.select(np.int64(2))
+    assert viewer._slider.value == 2  # every browser's slider shows the selection
+    for bad in (True, 2.0, "2", 0, 99):
+        with pytest.raises(InvalidInputError):
+            viewer.select(bad)
+    viewer.select(1)
+
+
+@pytest.mark.parametrize("host", ["10.255.255.1", "no-such-host.invalid", ""])
+def test_a_host_it_cannot_listen_on_is_bad_input_not_a_hang(scene, host):
+    pytest.importorskip("viser")
+    from spatial_designators.viewer import Viewer
+
+    with pytest.raises(InvalidInputError, match=r"listen|host"):
+        Viewer(scene, host=host, port=0)
+
+
+def test_the_last_port_taken_is_bad_input_not_a_hang(scene):
+    pytest.importorskip("viser")
+    import socket
+
+    from spatial_designators.viewer import Viewer
+
+    with socket.socket() as taken:
+        try:
+            taken.bind(("127.0.0.1", 65535))
+        except OSError:
+            pytest.skip("port 65535 is in use here")
+        taken.listen()
+        with pytest.raises(InvalidInputError, match="no free port"):
+            Viewer(scene, port=65535)
+
+
+def test_the_view_command_refuses_a_host_it_cannot_listen_on(capsys):
+    pytest.importorskip("viser")
+    assert main(["view", "kitchen", "--host", "10.255.255.1", "--port", "0"]) == 2
+    assert "cannot listen" in capsys.readouterr().err
+
+
+def test_starting_a_viewer_does_not_swallow_what_other_threads_print(scene, capsys):
+    pytest.importorskip("viser")
+    import threading
+
+    from spatial_designators.viewer import Viewer
+
+    done = threading.Event()
+
+    def chatter() -> None:
+        for i in range(300):
+            print(f"line {i}")
+        done.set()
+
+    thread = threading.Thread(target=chatter)
+    thread.start()
+    with Viewer(scene, port=0):
+        pass
+    thread.join()
+    out = capsys.readouterr().out
+    assert all(f"line {i}\n" in out for i in range(300))
+    assert "viser" not in out and "Server stopped" not in out  # viser's own prints stay off
+
+
+def test_a_closed_viewer_refuses_a_selection(scene):
+    pytest.importorskip("viser")
+    from spatial_designators.viewer import Viewer
+
+    viewer = Viewer(scene, port=0)
+    viewer.close()
+    with pytest.raises(InvalidInputError, match="closed"):
+        viewer.select(2)
+
+
 def test_world_show_serves_and_close_stops_it(world):
     pytest.importorskip("viser")
     before = world_state(world)
@@ -371,6 +562,8 @@ def test_the_view_command_serves_until_ctrl_c(tmp_path):
         env=env,
     ) as process:
         try:
+            ready, _, _ = select.select([process.stdout], [], [], 180.0)
+            assert ready, "the view command printed no address within 180 s"
             line = process.stdout.readline()
             assert line.startswith("viewer at http://localhost:"), line
             url = line.split()[2]

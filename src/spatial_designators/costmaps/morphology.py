@@ -56,15 +56,16 @@ def dilate_disc(occupied: np.ndarray, radius_cells: float) -> np.ndarray:
     rows, cols = occ.shape
     if occ.size == 0 or not occ.any():
         return occ.copy()
+    largest = math.floor(r * r + _EPS)  # the largest integer squared distance inside
     if r * r <= _OPENCV_MAX_RADIUS_SQUARED and rows * rows + cols * cols < 2**24:
         import cv2
 
         free = np.ascontiguousarray(~occ, dtype=np.uint8)
         distance = cv2.distanceTransform(free, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-        largest = math.floor(r * r + _EPS)  # the largest integer squared distance inside
         between = 0.5 * (math.sqrt(largest) + math.sqrt(largest + 1))
         return np.asarray(distance < between)
-    return _dilate_disc_numpy(occ, r)
+    # the same rule: the disc of the largest integer squared distance inside (both paths agree)
+    return _dilate_disc_numpy(occ, math.sqrt(largest))
 
 
 def _dilate_disc_numpy(occ: np.ndarray, r: float) -> np.ndarray:

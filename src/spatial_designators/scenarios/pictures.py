@@ -275,16 +275,25 @@ def blocked_rays(world: World, table: Surface, view: CameraView) -> int:
     if not targets:
         return 0
     eye = eye_in_world(view)
-    hits = pybullet.rayTestBatch([eye] * len(targets), targets, physicsClientId=world.client_id)
+    with world.lock:
+        hits = pybullet.rayTestBatch([eye] * len(targets), targets, physicsClientId=world.client_id)
     blocked = 0
     for hit in hits:
         if hit[0] < 0:
             continue
-        hx, hy, hz = hit[3]
-        on_table = table.contains_xy(float(hx), float(hy), margin_m=-0.02)
-        if not on_table or hz > z + TABLE_CLUTTER_HEIGHT_M:
+        hx, hy, hz = (float(v) for v in hit[3])
+        if not _over_table(table, hx, hy) or hz > z + TABLE_CLUTTER_HEIGHT_M:
             blocked += 1
     return blocked
+
+
+def _over_table(table: Surface, x: float, y: float, slack_m: float = 0.02) -> bool:
+    """Whether (x, y) lies on the table's region or within ``slack_m`` of it (any shape)."""
+    if table.contains_xy(x, y):
+        return True
+    import shapely
+
+    return bool(table.region.geometry.distance(shapely.Point(x, y)) <= slack_m)
 
 
 def render_3d(

@@ -27,10 +27,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pybullet
 
+from ..errors import UnknownNameError
 from ..pose import Pose
 from ..typing import ContactCategory
 from .bodies import BaseFrame
-from .geometry import read_only
 
 if TYPE_CHECKING:
     from .world import World
@@ -49,11 +49,8 @@ _BOX, _SPHERE, _CYLINDER, _MESH, _CAPSULE = (
 #: Segments round a cylinder or capsule (a 0.13 m plate: 2 cm edges).
 ROUND_SECTIONS = 32
 
-#: Faces a mesh file keeps at most in a viewer (larger scans are simplified by striding).
-MAX_MESH_FACES = 200_000
 
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BodyMesh:
     """One shape of one link, as a triangle mesh.
 
@@ -67,6 +64,8 @@ class BodyMesh:
         faces: ``(F, 3)`` uint32 vertex indices, counter-clockwise seen from outside.
         pose_in_world: The shape's frame in the world.
         rgba: Colour, red, green, blue, alpha in [0, 1].
+
+    Compared by identity (it holds arrays).
     """
 
     name: str
@@ -98,6 +97,10 @@ def scene_meshes(world: World, *, names: Iterable[str] | None = None) -> list[Bo
     Args:
         world: The world to read (not changed).
         names: Only these bodies (environment, object or robot names); default all.
+
+    Raises:
+        UnknownNameError: a name in ``names`` is no body of the world.
+        WorldClosedError: the world is closed.
     """
     wanted = None if names is None else set(names)
     cid = world.client_id
@@ -108,6 +111,10 @@ def scene_meshes(world: World, *, names: Iterable[str] | None = None) -> list[Bo
             world._client.book.bodies.items(),  # the world's own record of its bodies
             key=lambda item: (_ORDER[item[1].category], item[0]),
         )
+        if wanted is not None:
+            known = {entry.name for _, entry in entries}
+            for name in sorted(wanted - known):
+                raise UnknownNameError("body", name, known)
         for body, entry in entries:
             if wanted is not None and entry.name not in wanted:
                 continue
@@ -115,7 +122,7 @@ def scene_meshes(world: World, *, names: Iterable[str] | None = None) -> list[Bo
             shapes = _shapes(cid, body, world._client.visual_shapes, len(entry.link_names))
             count: dict[int, int] = {}
             for link_index, shape in shapes:
-                mesh = _triangulate(shape, files)
+                mesh = _triangulate(shape, files, cid, body, link_index)
                 if mesh is None:
                     continue
                 k = count.get(link_index, 0)
@@ -198,7 +205,11 @@ def _text(value: bytes | str) -> str:
 
 
 def _triangulate(
-    shape: _Shape, files: dict[tuple[str, tuple[float, ...]], tuple[np.ndarray, np.ndarray] | None]
+    shape: _Shape,
+    files: dict[tuple[str, tuple[float, ...]], tuple[np.ndarray, np.ndarray] | None],
+    cid: int,
+    body: int,
+    link: int,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """The shape's triangles in its own frame; None for a shape without area or file."""
     import trimesh
@@ -213,6 +224,8 @@ def _triangulate(
     elif shape.geometry == _CAPSULE:
         mesh = trimesh.creation.capsule(height=d[0], radius=d[1], count=(ROUND_SECTIONS, 8))
     elif shape.geometry == _MESH:
+        if not Path(shape.mesh_file).is_absolute():  # a shape made from vertices (a mesh
+            return _hull_of_vertices(cid, body, link)  # type's hull): no file to read
         key = (shape.mesh_file, tuple(float(s) for s in d[:3]))
         if key not in files:
             files[key] = _mesh_file(shape.mesh_file, key[1])
@@ -222,11 +235,29 @@ def _triangulate(
     return _arrays(mesh.vertices, mesh.faces)
 
 
+def _hull_of_vertices(cid: int, body: int, link: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """The convex hull of a link's collision vertices (pybullet made them from a point list)."""
+    import trimesh
+
+    _, vertices = pybullet.getMeshData(body, link, physicsClientId=cid)
+    points = np.asarray(vertices, dtype=float).reshape(-1, 3)
+    if len(points) < 4:
+        return None
+    try:
+        hull = trimesh.convex.convex_hull(points)
+    except Exception as e:  # a flat or degenerate point set
+        log.warning("a shape of body %d link %d is left out of the viewer: %s", body, link, e)
+        return None
+    return _arrays(hull.vertices, hull.faces)
+
+
 def _arrays(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    return (
-        read_only(np.ascontiguousarray(vertices, dtype=np.float32)),
-        read_only(np.ascontiguousarray(faces, dtype=np.uint32)),
-    )
+    """Read-only float32 vertices and uint32 faces (what a viewer sends)."""
+    v = np.array(vertices, dtype=np.float32)
+    f = np.array(faces, dtype=np.uint32)
+    v.setflags(write=False)
+    f.setflags(write=False)
+    return v, f
 
 
 def _mesh_file(path: str, scale: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray] | None:
@@ -241,8 +272,8 @@ def _mesh_file(path: str, scale: tuple[float, ...]) -> tuple[np.ndarray, np.ndar
         log.warning("mesh %s is left out of the viewer: no triangles", path)
         return None
     faces = np.asarray(mesh.faces)
-    if len(faces) > MAX_MESH_FACES:
-        faces = faces[:: -(-len(faces) // MAX_MESH_FACES)]
+    if np.prod(scale) < 0.0:  # a mirroring scale turns the triangles inside out: turn them back
+        faces = faces[:, ::-1]
     vertices = np.asarray(mesh.vertices, dtype=float) * np.asarray(scale, dtype=float)
     if not np.all(np.isfinite(vertices)):
         log.warning("mesh %s is left out of the viewer: a vertex is not finite", path)
