@@ -3,7 +3,8 @@
 Subcommands import their layers lazily so ``--help`` and ``--version`` stay fast. Exit codes:
 0 success, 2 bad input (message on stderr), 3 a designator could not be resolved (``arrange``:
 the arrangement cannot be met; ``batch``: some job failed), 130 interrupted (Ctrl-C: one line on
-stderr, no traceback; ``view`` ends with Ctrl-C and exits 0).
+stderr, no traceback; ``view`` ends with Ctrl-C and exits 0), 143 ``batch`` stopped by
+SIGTERM (as by Ctrl-C: whole result lines, workers stopped).
 
 While a command runs, file descriptor 1 points away from the real standard output and
 ``sys.stdout`` at a copy of it, so stdout holds only what the command prints (``--json`` output

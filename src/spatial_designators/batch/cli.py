@@ -6,10 +6,14 @@ nothing heavy (the batch layers load when the command runs).
 Semantics (:func:`run_batch_file`):
 
 1. Every line of JOBS is checked first (:func:`.jobs.read_jobs`); a line that is not a valid
-   job ends the command with exit 2 naming its number, before anything runs or is written.
+   job ends the command with exit 2 naming its number, before anything runs or is written. So
+   do a JOBS or ``--out`` that is not a regular file, a bad ``--workers`` (more than 4 per
+   CPU) or ``--ray`` address, and a Ray that cannot be started or reached (connected before
+   RESULTS is touched, within 30 s).
 2. RESULTS is opened: created, or resumed (:class:`.results.ResultsFile`: the jobs it holds
    results of are skipped, a torn last line is cut); a file that is not a results file is
-   refused (exit 2) unless ``--force``, which starts it afresh.
+   refused (exit 2) unless ``--force``, which starts it afresh; so is a result of a job of JOBS
+   computed with another scene file (path or content) or library version.
 3. The remaining jobs run on ``--workers`` processes (default: the CPUs this process may use) or
    on Ray (``--ray auto|ADDRESS|local``), and each result is appended as one line when its job
    finishes (finish order; ``line`` says where the job is in JOBS). A progress line is shown on
@@ -17,16 +21,20 @@ Semantics (:func:`run_batch_file`):
 
 Exit codes: 0 when every job of JOBS has a result without error (those found in RESULTS
 included), 3 when some job's result has an error (the batch still ran every job), 2 for bad
-input (a JOBS line, a RESULTS file that is not one, ray not installed), 130 on Ctrl-C: the
-workers are stopped, RESULTS holds whole lines only, and the same command resumes.
+input (a JOBS line, a RESULTS file that is not one, ray not installed or not reachable), 130 on
+Ctrl-C and 143 on ``SIGTERM`` (handled alike: the workers are stopped, killed after 10 s if a
+job does not stop, RESULTS holds whole lines only, and the same command resumes).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
@@ -36,6 +44,7 @@ if TYPE_CHECKING:
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_FAILED_JOBS = 3
+EXIT_TERMINATED = 128 + 15
 
 _DESCRIPTION = """\
 Run many jobs on worker processes (or Ray) and write one JSON line per job to RESULTS.
@@ -48,9 +57,11 @@ paths are relative to the JOBS file's folder. A result line: {"job": <the job as
 "message", "diagnostics": {...}, "seconds": s, "version": "..."}, in the order jobs finish.
 
 An existing RESULTS is resumed: jobs it holds results of are skipped (Ctrl-C leaves whole lines;
-run the same command again to go on). Exit codes: 0 every job succeeded, 3 some job failed (its
-line says why; the others ran), 2 bad input (a JOBS line, a RESULTS file that is not one),
-130 interrupted."""
+run the same command again to go on), but not a result computed from another scene file or
+library version (refused: another --out, or --force), nor one of a worker that died (run
+again). Exit codes: 0 every job succeeded, 3 some job failed (its line says why; the others
+ran), 2 bad input (a JOBS line, a RESULTS file that is not one), 130 interrupted (Ctrl-C),
+143 terminated (SIGTERM)."""
 
 
 def _positive_int(text: str) -> int:
@@ -85,14 +96,15 @@ def add_batch_command(
     cmd.add_argument(
         "--workers",
         type=_positive_int,
-        help="worker processes (default: the CPUs this process may use; with --ray, the "
-        "cluster's CPUs)",
+        help="worker processes (default: the CPUs this process may use, at most 4 per CPU; "
+        "with --ray, the cluster's CPUs)",
     )
     cmd.add_argument(
         "--ray",
         metavar="ADDRESS",
-        help="run on Ray: 'auto' (the cluster of this machine), an address (ray://host:10001), "
-        "or 'local' (start one here); needs pip install \"spatial_designators[ray]\"",
+        help="run on Ray: 'auto' (the cluster of this machine), HOST:PORT or ray://HOST:PORT "
+        "(a cluster), or 'local' (start one here); needs pip install "
+        '"spatial_designators[ray]"',
     )
     cmd.add_argument(
         "--force",
@@ -103,15 +115,68 @@ def add_batch_command(
 
 
 def batch_command(args: argparse.Namespace) -> int:
-    """The handler of ``batch``: :func:`run_batch_file` with the parsed arguments."""
-    return run_batch_file(
-        args.jobs,
-        args.out,
-        workers=args.workers,
-        ray=args.ray,
-        force=args.force,
-        quiet=getattr(args, "quiet", False),
-    )
+    """The handler of ``batch``: :func:`run_batch_file` with the parsed arguments.
+
+    ``SIGTERM`` stops the batch as Ctrl-C does (:func:`_sigterm_as_ctrl_c`); then the exit code
+    is :data:`EXIT_TERMINATED` (143). Ctrl-C's ``KeyboardInterrupt`` propagates (the program
+    exits 130).
+    """
+    with _sigterm_as_ctrl_c() as sigterm:
+        try:
+            return run_batch_file(
+                args.jobs,
+                args.out,
+                workers=args.workers,
+                ray=args.ray,
+                force=args.force,
+                quiet=getattr(args, "quiet", False),
+            )
+        except KeyboardInterrupt:
+            if not sigterm.received:
+                raise
+    print("spatial-designators: terminated (SIGTERM)", file=sys.stderr, flush=True)
+    return EXIT_TERMINATED
+
+
+class _Sigterm:
+    """Whether a ``SIGTERM`` arrived (see :func:`_sigterm_as_ctrl_c`)."""
+
+    def __init__(self) -> None:
+        self.received = False
+
+
+@contextlib.contextmanager
+def _sigterm_as_ctrl_c() -> Iterator[_Sigterm]:
+    """For the block, make ``SIGTERM`` do what Ctrl-C does, once (main thread only).
+
+    The handler calls the current ``SIGINT`` handler, so a ``SIGTERM`` arriving while a result
+    line is written is held back as a Ctrl-C is; when ``SIGINT`` was ignored from the start (a
+    background job), it raises :class:`KeyboardInterrupt` itself. A ``SIGTERM`` after a Ctrl-C,
+    or a second one, is ignored: the batch is stopping already.
+    """
+    state = _Sigterm()
+    if threading.current_thread() is not threading.main_thread():
+        yield state
+        return
+    ignored_from_start = signal.getsignal(signal.SIGINT) == signal.SIG_IGN
+    previous = signal.getsignal(signal.SIGTERM)
+
+    def on_sigterm(signum: int, frame: Any) -> None:
+        if state.received:
+            return
+        handler = signal.getsignal(signal.SIGINT)
+        if callable(handler):
+            state.received = True
+            handler(signal.SIGINT, frame)
+        elif ignored_from_start:
+            state.received = True
+            raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_sigterm)
+    try:
+        yield state
+    finally:
+        signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
 
 
 def run_batch_file(
@@ -132,7 +197,8 @@ def run_batch_file(
         out: RESULTS.jsonl (created or resumed).
         workers: Worker processes or actors (default: the CPUs; Ray: the cluster's).
         ray: None: the process pool; ``"local"``: a local Ray started here; else a Ray address
-            (``"auto"``, ``"ray://host:10001"``).
+            (``"auto"``, ``"HOST:PORT"``, ``"ray://HOST:PORT"``), connected before ``out`` is
+            touched.
         force: Start ``out`` afresh instead of resuming.
         quiet: No progress line, native output of the workers dropped.
         stderr: Where the progress goes (default: ``sys.stderr``).
@@ -142,26 +208,62 @@ def run_batch_file(
         0 every job succeeded, 3 some job's result has an error.
 
     Raises:
+        JobsFileError: ``jobs_file`` is missing, a folder or not a regular file.
         JobLineError: a line of ``jobs_file`` is not a valid job (nothing was run or written).
-        ResultsFileError: ``out`` is not a results file (without ``force``), or is locked.
+        ResultsFileError: ``out`` is not a regular file or not a results file (without
+            ``force``), is locked, or holds broken result lines; :class:`StaleResultError`:
+            it holds a result of a job computed with another scene or library version.
+        InvalidInputError: a bad ``workers`` or ``ray`` address.
         RayNotInstalledError: ``ray`` given without ray installed.
+        RayConnectError: Ray cannot be started or reached (``out`` untouched).
         KeyboardInterrupt: Ctrl-C; the workers are stopped and ``out`` holds whole lines.
     """
-    from .jobs import read_jobs
-    from .progress import Progress
+    from .jobs import printable, read_jobs
     from .results import ResultsFile, ResultsFileError
+    from .run import check_workers
+
+    jobs = read_jobs(jobs_file, source=str(jobs_file))
+    out_path = Path(out)
+    ResultsFile.check(out_path)
+    if out_path.exists() and os.path.samefile(jobs_file, out_path):
+        raise ResultsFileError(out_path, f"--out '{printable(out)}' is the JOBS file itself")
+    check_workers(workers, "ray" if ray is not None else "process")
+    started = False
+    if ray is not None:
+        from .ray_backend import check_address, connect
+
+        started = connect(check_address(ray))  # before RESULTS is touched
+    try:
+        return _run(jobs, jobs_file, out_path, workers, ray, force, quiet, stderr, on_result)
+    finally:
+        if started:
+            from .ray_backend import import_ray
+
+            import_ray().shutdown()
+
+
+def _run(
+    jobs: list[Any],
+    jobs_file: str | os.PathLike[str],
+    out: Path,
+    workers: int | None,
+    ray: str | None,
+    force: bool,
+    quiet: bool,
+    stderr: TextIO | None,
+    on_result: Callable[[JobResult], Any] | None,
+) -> int:
+    """:func:`run_batch_file` once the jobs are read and Ray (if any) is connected."""
+    from .jobs import printable
+    from .progress import Progress
+    from .results import ResultsFile
     from .run import run_batch
 
     stream = stderr if stderr is not None else sys.stderr
-    jobs = read_jobs(jobs_file, source=str(jobs_file))
-    out_path = Path(out)
-    if out_path.exists() and Path(jobs_file).exists() and os.path.samefile(jobs_file, out_path):
-        raise ResultsFileError(out_path, f"--out '{out}' is the JOBS file itself")
-    if ray is not None:
-        from .ray_backend import import_ray
-
-        import_ray()  # before RESULTS is touched
-    results = ResultsFile.open(out_path, force=force)
+    results = ResultsFile.open(out, force=force)
+    if results.lock_warning is not None:
+        stream.write(f"spatial-designators: warning: {results.lock_warning}\n")
+        stream.flush()
     failed = 0
     progress: Progress | None = None
     try:
@@ -176,7 +278,7 @@ def run_batch_file(
             remaining,
             workers=workers,
             backend="ray" if ray is not None else "process",
-            ray_address=None if ray in (None, "local") else ray,
+            ray_address=ray,
             native_output="devnull" if quiet else "stderr",
         )
         if not quiet:
@@ -193,14 +295,14 @@ def run_batch_file(
     except KeyboardInterrupt:
         if progress is not None:
             progress.finish(
-                f"interrupted; {out} holds {results.recorded + results.written} results, whole "
-                "lines; run the same command again to go on"
+                f"interrupted; {printable(out)} holds {results.recorded + results.written} "
+                "results, whole lines; run the same command again to go on"
             )
         raise
     finally:
         results.close()
     if progress is not None:
-        progress.finish(f"results in {out}")
+        progress.finish(f"results in {printable(out)}")
     return EXIT_OK if failed == 0 else EXIT_FAILED_JOBS
 
 
@@ -215,14 +317,18 @@ def _header(
     ray: str | None,
 ) -> None:
     """The command's first line on stderr: what is done already, what runs where."""
-    parts = [f"batch: {total} jobs in {jobs_file}"]
+    from .jobs import printable
+
+    parts = [f"batch: {total} jobs in {printable(jobs_file)}"]
     if total > remaining:
-        parts.append(f"{total - remaining} already in {out}")
+        parts.append(f"{total - remaining} already in {printable(out)}")
     if results.repaired:
         parts.append("its torn last line cut off")
+    if results.died:
+        parts.append(f"{results.died} result(s) of a worker that died there: run again")
     if results.unclaimed():
         parts.append(f"{results.unclaimed()} other result(s) there kept")
-    where = f"Ray ({ray})" if ray is not None else f"{workers} worker process(es)"
+    where = f"Ray ({printable(ray)})" if ray is not None else f"{workers} worker process(es)"
     parts.append(f"running {remaining} on {where}" if remaining else "nothing to run")
     stream.write("; ".join(parts) + "\n")
     stream.flush()

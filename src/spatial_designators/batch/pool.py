@@ -14,33 +14,48 @@ initializer failed) are the batch's failure, not a job's: :class:`WorkerStartErr
 
 Ctrl-C: a terminal's Ctrl-C reaches the workers too and interrupts their jobs (the worlds'
 guards keep them whole); a ``SIGINT`` sent to the parent alone is forwarded to its workers.
-Either way the parent cancels the queued jobs, waits for the workers to exit (they close their
-worlds) and raises :class:`KeyboardInterrupt`; interrupted jobs yield no reply.
+Either way the parent cancels the queued jobs, waits up to :data:`STOP_GRACE_S` for the
+workers to exit (they close their worlds), kills those still running (a job stuck in a long
+native step does not see a ``SIGINT``) and raises :class:`KeyboardInterrupt`; interrupted jobs
+yield no reply. Workers are started with ``SIGINT`` blocked (they unblock it once their handler
+is in place), so a Ctrl-C while they start never kills one half-started. Closing the results
+early stops the workers the same way. Workers never outlive the parent
+(:func:`~.worker.die_with_parent`).
 """
 
 from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import multiprocessing.connection
 import os
 import signal
+import threading
+import time
 from collections import deque
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from typing import Any
 
 from ..errors import SpatialDesignatorError
 from .jobs import Job
 from .tasks import Outcome
-from .worker import NativeOutput, Reply, init_process, run_in_process
+from .worker import (
+    CRASH_MESSAGE,
+    WORKER_DIED,
+    NativeOutput,
+    Reply,
+    init_process,
+    run_in_process,
+)
 
 #: Jobs in flight per worker: one running, one waiting in its queue.
 JOBS_IN_FLIGHT_PER_WORKER = 2
-
-CRASH_MESSAGE = (
-    "the worker process died while running this job (a crash in native code, or killed from "
-    "outside); it was run alone to be sure"
-)
+#: How long interrupted workers may take to exit before they are killed, s.
+STOP_GRACE_S = 10.0
+#: How often the workers not yet interrupted are looked for while they stop, s.
+_TICK_S = 0.25
 
 
 class WorkerStartError(SpatialDesignatorError):
@@ -67,11 +82,12 @@ class _Pool:
         context = multiprocessing.get_context("spawn")
         self._pid_queue = context.SimpleQueue()
         self._pids: set[int] = set()
+        self._interrupted: set[int] = set()
         self.executor = ProcessPoolExecutor(
             max_workers=workers,
             mp_context=context,
             initializer=init_process,
-            initargs=(native_output, max_worlds, self._pid_queue),
+            initargs=(native_output, max_worlds, self._pid_queue, os.getpid()),
         )
         self.depth = depth
         self.running: dict[Future[Reply | None], Job] = {}
@@ -90,7 +106,8 @@ class _Pool:
             while pending and len(self.running) < self.depth:
                 job = pending.popleft()
                 try:
-                    future = self.executor.submit(run_in_process, job)
+                    with _sigint_blocked():  # a submit may start a worker: it inherits the mask
+                        future = self.executor.submit(run_in_process, job)
                 except BrokenProcessPool:
                     pending.appendleft(job)
                     break
@@ -120,13 +137,28 @@ class _Pool:
                 return
 
     def close(self, *, interrupted: bool) -> None:
-        """Cancel what is queued, interrupt running jobs if ``interrupted``, wait for exit."""
+        """Cancel what is queued and wait for the workers to exit.
+
+        If ``interrupted``: first interrupt the running jobs (``SIGINT``), wait up to
+        :data:`STOP_GRACE_S` for the workers and kill those left.
+        """
         if interrupted:
             for future in self.running:
                 future.cancel()
+            processes = self._processes()
+            manager = getattr(self.executor, "_executor_manager_thread", None)
             self._forward_sigint()
+            self.executor.shutdown(wait=False, cancel_futures=True)
+            _stop(processes, STOP_GRACE_S, self._forward_sigint)
+            if isinstance(manager, threading.Thread):  # it ends once the workers are gone
+                manager.join(STOP_GRACE_S)
         self.executor.shutdown(wait=True, cancel_futures=True)
         self.running.clear()
+
+    def _processes(self) -> list[Any]:
+        """The executor's worker processes (:class:`multiprocessing.Process`), if it says."""
+        found = getattr(self.executor, "_processes", None)  # not public: read defensively
+        return list(found.values()) if isinstance(found, dict) else []
 
     def started(self) -> bool:
         """Whether a worker of this pool got ready (its initializer reported its pid)."""
@@ -136,11 +168,57 @@ class _Pool:
         return bool(self._pids)
 
     def _forward_sigint(self) -> None:
-        """Send ``SIGINT`` to this pool's workers (only they: their pids were reported)."""
+        """Send ``SIGINT`` to this pool's workers not sent one yet (their pids were reported)."""
         self.started()
-        for pid in self._pids:
+        for pid in self._pids - self._interrupted:
+            self._interrupted.add(pid)
             with contextlib.suppress(OSError):
                 os.kill(pid, signal.SIGINT)
+
+
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block ``SIGINT`` in this thread for the block (it stays pending; none is lost)."""
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover (Windows)
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def _stop(processes: list[Any], grace_s: float, tick: Callable[[], None]) -> None:
+    """Wait up to ``grace_s`` for ``processes`` to exit, then kill those still running.
+
+    ``tick`` is called every :data:`_TICK_S` meanwhile (to interrupt workers that got ready
+    since: a worker started with ``SIGINT`` blocked may have let a Ctrl-C go by).
+    """
+    deadline = time.monotonic() + grace_s
+    alive = [p for p in processes if not _exited(p)]
+    while alive:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            break
+        with contextlib.suppress(OSError, ValueError):
+            multiprocessing.connection.wait([p.sentinel for p in alive], timeout=min(left, _TICK_S))
+        tick()
+        alive = [p for p in alive if not _exited(p)]
+    for process in alive:
+        with contextlib.suppress(OSError, ValueError):
+            process.kill()
+    for process in processes:  # reap them (the executor may have let them go)
+        with contextlib.suppress(OSError, ValueError, AssertionError):
+            process.join(5.0)
+
+
+def _exited(process: Any) -> bool:
+    """Whether ``process`` ended (its sentinel is ready), without reaping it here."""
+    try:
+        return bool(multiprocessing.connection.wait([process.sentinel], timeout=0))
+    except (OSError, ValueError):  # closed: it was reaped
+        return True
 
 
 def process_replies(
@@ -178,4 +256,4 @@ def _one_at_a_time(
         if pool.suspects and not pool.started():
             raise WorkerStartError
         for job in pool.suspects:
-            yield job, Reply(Outcome([], CRASH_MESSAGE, {"error_type": "WorkerDied"}), 0.0)
+            yield job, Reply(Outcome([], CRASH_MESSAGE, {"error_type": WORKER_DIED}), 0.0)

@@ -12,12 +12,15 @@ Ray actors on this machine or a cluster (:mod:`.ray_backend`), ``"inline"`` the 
 (no worker at all: for debugging and small batches). Every backend runs the same job code
 (:func:`.worker.run_job`) with one world cache per worker, so a job's result is the same
 whichever backend and worker count, except its ``seconds``.
+
+The process backend takes at most :data:`MAX_WORKERS_PER_CPU` workers per CPU (more only
+slows CPU-bound jobs down and costs each worker's memory); Ray clamps to its cluster's CPUs.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, TypeAlias
 
@@ -32,6 +35,8 @@ BACKENDS: tuple[Backend, ...] = ("process", "ray", "inline")
 
 #: Order in which task kinds are submitted: the longest first, so no worker idles at the end.
 _SUBMIT_ORDER = {"table_setting": 0, "arrangement": 1, "designator": 2}
+#: The most process-backend workers per CPU this process may use.
+MAX_WORKERS_PER_CPU = 4
 
 
 @dataclass(frozen=True)
@@ -62,14 +67,17 @@ class JobResult:
         return self.error is None
 
     def to_json(self) -> dict[str, Any]:
-        """The result line: ``job`` (as given), ``line``, ``solutions``, ``error``, ... .
+        """The result line: ``job`` (as given), ``line``, ``scene``, ``solutions``, ... .
 
-        Keys: ``job``, ``line`` (of the job in JOBS), ``solutions``, ``error``,
-        ``diagnostics``, ``seconds`` (rounded to 1 microsecond), ``version``.
+        Keys: ``job``, ``line`` (of the job in JOBS), ``scene`` (what the job's scene was:
+        :meth:`SceneRef.record <.jobs.SceneRef.record>`, a scene file's path and SHA-256),
+        ``solutions``, ``error``, ``diagnostics``, ``seconds`` (rounded to 1 microsecond),
+        ``version``.
         """
         return {
             "job": self.job.as_given(),
             "line": self.job.line,
+            "scene": self.job.scene.record(),
             "solutions": list(self.solutions),
             "error": self.error,
             "diagnostics": self.diagnostics,
@@ -99,21 +107,39 @@ class BatchRun(Iterator[JobResult]):
     """
 
     def __init__(
-        self, results: Iterator[JobResult], total: int, workers: int, backend: Backend
+        self,
+        results: Iterator[JobResult],
+        total: int,
+        workers: int,
+        backend: Backend,
+        cleanup: Callable[[], None] | None = None,
     ) -> None:
         self._results = results
         self.total = total
         self.workers = workers
         self.backend = backend
+        self._cleanup = cleanup
 
     def __next__(self) -> JobResult:
-        return next(self._results)
+        try:
+            return next(self._results)
+        except StopIteration:
+            self._clean_up()
+            raise
 
     def close(self) -> None:
         """Cancel the jobs not yet run, stop the workers (idempotent)."""
-        close = getattr(self._results, "close", None)
-        if close is not None:
-            close()
+        try:
+            close = getattr(self._results, "close", None)
+            if close is not None:
+                close()
+        finally:
+            self._clean_up()
+
+    def _clean_up(self) -> None:
+        cleanup, self._cleanup = self._cleanup, None
+        if cleanup is not None:
+            cleanup()
 
     def __enter__(self) -> BatchRun:
         return self
@@ -143,10 +169,13 @@ def run_batch(
         jobs: :class:`Job` objects (:func:`.jobs.read_jobs`) or job mappings as in a JOBS line
             (numbered from 1 in the order given).
         workers: Worker processes or actors (>= 1; default :func:`default_workers`, for Ray
-            the cluster's CPUs); never more than there are jobs.
+            the cluster's CPUs); never more than there are jobs; for ``"process"`` at most
+            :data:`MAX_WORKERS_PER_CPU` times :func:`default_workers`.
         backend: ``"process"``, ``"ray"`` or ``"inline"`` (see the module docstring).
-        ray_address: For ``"ray"``: ``"auto"``, an address, or None to start a local Ray
-            (unless ray is initialised already).
+        ray_address: For ``"ray"`` (unless ray is initialised already, then unused):
+            ``"auto"``, ``"local"`` (start a Ray here), ``"HOST:PORT"`` or
+            ``"ray://HOST:PORT"``; None: ``RAY_ADDRESS`` if set, else ``"local"``. Ray is
+            connected before this function returns (:func:`.ray_backend.connect`).
         base_dir: The folder scene paths of job mappings are relative to (default: the
             working directory).
         native_output: Where the workers' native output (pybullet's warnings) goes:
@@ -155,19 +184,16 @@ def run_batch(
 
     Raises:
         JobLineError: a job mapping is not a valid job (naming its position).
-        InvalidInputError: a bad ``workers``, ``backend``, ``native_output`` or ``max_worlds``.
+        InvalidInputError: a bad ``workers``, ``backend``, ``native_output``, ``max_worlds`` or
+            ``ray_address``.
         RayNotInstalledError: ``backend="ray"`` without ray installed.
+        RayConnectError: Ray cannot be started or connected to.
     """
     checked = [
         j if isinstance(j, Job) else parse_job(j, line=i, base_dir=base_dir)
         for i, j in enumerate(jobs, 1)
     ]
-    if backend not in BACKENDS:
-        raise InvalidInputError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
-        raise InvalidInputError(f"workers must be a whole number >= 1, got {workers!r}")
-    if workers is not None and workers < 1:
-        raise InvalidInputError(f"workers must be a whole number >= 1, got {workers!r}")
+    check_workers(workers, backend)
     if native_output not in ("stderr", "devnull"):
         raise InvalidInputError(f"native_output must be stderr or devnull, got {native_output!r}")
     if isinstance(max_worlds, bool) or not isinstance(max_worlds, int) or max_worlds < 1:
@@ -175,20 +201,47 @@ def run_batch(
     ordered = sorted(checked, key=lambda j: _SUBMIT_ORDER.get(j.task.kind, 3))
     count = max(1, min(workers or default_workers(), len(ordered)))
     replies: Iterator[tuple[Job, Reply]]
+    cleanup = None
     if not ordered:
         replies = iter(())
     elif backend == "ray":
-        from .ray_backend import import_ray, ray_replies
+        from .ray_backend import check_address, connect, import_ray, ray_replies
 
-        import_ray()  # the error now, not at the first result
-        replies = ray_replies(ordered, workers, ray_address, native_output, max_worlds)
+        if ray_address is not None:
+            check_address(ray_address)
+        ray = import_ray()  # the errors now, not at the first result
+        if connect(ray_address):
+            cleanup = ray.shutdown
+        replies = ray_replies(ordered, workers, native_output, max_worlds)
     elif backend == "process":
         from .pool import process_replies
 
         replies = process_replies(ordered, count, native_output, max_worlds)
     else:
         replies = _inline_replies(ordered, max_worlds)
-    return BatchRun(_results(replies), len(ordered), count, backend)
+    return BatchRun(_results(replies), len(ordered), count, backend, cleanup)
+
+
+def check_workers(workers: int | None, backend: Backend) -> None:
+    """Refuse a bad ``workers`` or ``backend`` of :func:`run_batch` (before anything starts).
+
+    Raises:
+        InvalidInputError: ``backend`` unknown, ``workers`` not a whole number >= 1, or (the
+            process backend) more than :data:`MAX_WORKERS_PER_CPU` times the CPUs.
+    """
+    if backend not in BACKENDS:
+        raise InvalidInputError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    if workers is None:
+        return
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InvalidInputError(f"workers must be a whole number >= 1, got {workers!r}")
+    most = MAX_WORKERS_PER_CPU * default_workers()
+    if backend == "process" and workers > most:
+        raise InvalidInputError(
+            f"workers must be at most {most} ({MAX_WORKERS_PER_CPU} per CPU, "
+            f"{default_workers()} CPU(s) here), got {workers}: more processes than that only "
+            "slow CPU-bound jobs down"
+        )
 
 
 def _results(replies: Iterator[tuple[Job, Reply]]) -> Iterator[JobResult]:

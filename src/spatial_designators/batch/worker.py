@@ -12,7 +12,16 @@ Per process, the pool's initializer (:func:`init_process`) creates one cache, th
 only global state, and registers its closing at the process's exit
 (:class:`multiprocessing.util.Finalize`); nothing happens at import. In a pool process Ctrl-C
 (``SIGINT``) interrupts a running job (the world's own guards keep it whole) and is ignored
-between jobs, so an idle worker never dies of it.
+between jobs, so an idle worker never dies of it; the pool starts its processes with
+``SIGINT`` blocked, so a Ctrl-C during their start-up waits until the handler is in place.
+
+A pool process never outlives its parent: on Linux the kernel kills it when the parent dies
+(``prctl(PR_SET_PDEATHSIG, SIGKILL)``: the parent's thread that started it, in fact), and
+everywhere a watchdog thread ends it within :data:`PARENT_POLL_S` of its parent's death (when
+Python code runs). A parent killed by ``SIGKILL`` thus leaves no orphan at 100 % CPU.
+
+A job's scene file is checked against the SHA-256 recorded when the job was read: a file
+changed since is that job's error, so a result never claims a content it was not computed from.
 """
 
 from __future__ import annotations
@@ -22,13 +31,15 @@ import json
 import logging
 import os
 import signal
+import sys
+import threading
 import time
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal, TypeAlias
 
-from ..errors import DesignatorResolutionError, SpatialDesignatorError
-from .jobs import Job, SceneRef
+from ..errors import DesignatorResolutionError, InvalidInputError, SpatialDesignatorError
+from .jobs import Job, SceneRef, file_sha256
 from .tasks import Outcome
 
 if TYPE_CHECKING:
@@ -41,6 +52,19 @@ NativeOutput: TypeAlias = Literal["stderr", "devnull"]
 
 #: The most worlds one worker keeps loaded (least recently used ones are closed).
 DEFAULT_MAX_WORLDS = 8
+#: The ``diagnostics.error_type`` of a job whose worker process (or Ray actor) died.
+WORKER_DIED = "WorkerDied"
+#: The error of that job (it was run alone, so it is the one that kills its worker).
+CRASH_MESSAGE = (
+    "the worker process died while running this job (a crash in native code, or killed from "
+    "outside); it was run alone to be sure"
+)
+#: How often a pool process checks that its parent is alive, s.
+PARENT_POLL_S = 1.0
+#: The exit status of a pool process whose parent died.
+EXIT_ORPHANED = 70
+#: ``prctl``'s option to get a signal when the parent dies (linux/prctl.h).
+_PR_SET_PDEATHSIG = 1
 
 _log = logging.getLogger(__name__)
 
@@ -156,6 +180,16 @@ def load_world(scene: SceneRef) -> World:
     if scene.kind == "builtin":
         return load_scene({"environment": "kitchen"})
     if scene.kind == "file":
+        if scene.sha256:
+            try:
+                now = file_sha256(scene.value)
+            except OSError:  # unreadable now: the scene loader says why
+                now = scene.sha256
+            if now != scene.sha256:
+                raise InvalidInputError(
+                    "the file changed after the jobs were read (its SHA-256 differs); run the "
+                    "batch again on its new content"
+                )
         return load_scene(scene.value)
     return load_scene(json.loads(scene.value), base_dir=scene.base_dir)
 
@@ -243,22 +277,51 @@ class _ProcessState:
 _STATE: _ProcessState | None = None
 
 
-def init_process(native_output: NativeOutput, max_worlds: int, pids: SimpleQueue[int]) -> None:
+def init_process(
+    native_output: NativeOutput, max_worlds: int, pids: SimpleQueue[int], parent: int
+) -> None:
     """The pool's initializer: create this process's world cache, report the pid.
 
     The cache is closed at the process's exit. ``pids`` tells the parent which processes to
-    forward a Ctrl-C to.
+    forward a Ctrl-C to; ``parent`` is the parent's pid (this process ends when it dies).
     """
     global _STATE
     from multiprocessing.util import Finalize
 
+    die_with_parent(parent)
     state = _STATE = _ProcessState(max_worlds)
     signal.signal(signal.SIGINT, state.on_sigint)
+    if hasattr(signal, "pthread_sigmask"):  # blocked by the pool while it started us
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     quiet_native_output(native_output)
     Finalize(state, state.cache.close, exitpriority=10)
     import spatial_designators.reasoner  # noqa: F401  (warm up: the first job does not pay it)
 
     pids.put(os.getpid())
+
+
+def die_with_parent(parent: int) -> None:
+    """End this process when process ``parent`` (its parent) dies; at once if it is dead.
+
+    Linux: ``PR_SET_PDEATHSIG`` with ``SIGKILL`` (the kernel's, even in native code); every
+    system: a daemon thread polling :func:`os.getppid` every :data:`PARENT_POLL_S`.
+    """
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    if os.getppid() != parent:  # died before the line above
+        os._exit(EXIT_ORPHANED)
+    threading.Thread(target=_watch_parent, args=(parent,), name="watch-parent", daemon=True).start()
+
+
+def _watch_parent(parent: int) -> None:
+    while True:
+        time.sleep(PARENT_POLL_S)
+        if os.getppid() != parent:
+            os._exit(EXIT_ORPHANED)  # no clean-up: the worlds are in-process memory
 
 
 def run_in_process(job: Job) -> Reply | None:
