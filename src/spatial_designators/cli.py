@@ -34,6 +34,8 @@ from typing import TYPE_CHECKING, Any
 
 from . import __version__
 from .errors import DesignatorResolutionError, SpatialDesignatorError
+from .text import positive_int
+from .text import printable as printable
 
 if TYPE_CHECKING:
     from .reasoner import SpatialReasoner
@@ -64,13 +66,6 @@ class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
 
 class _Interrupted(KeyboardInterrupt):
     """A Ctrl-C with a note on what the command left behind."""
-
-
-def printable(text: object) -> str:
-    r"""``text`` with control and other non-printable characters escaped (``\x1b``, ``\n``)."""
-    return "".join(
-        c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in str(text)
-    )
 
 
 def _load_scene(scene: str) -> World:
@@ -296,16 +291,6 @@ def _print_summary(summary: dict[str, Any]) -> None:
         print(f"robot: {printable(robot['type'])} base ({x:+.3f}, {y:+.3f}) m yaw {yaw:+.3f} rad")
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return value
-
-
 def _port(text: str) -> int:
     try:
         value = int(text)
@@ -391,7 +376,7 @@ def build_parser() -> argparse.ArgumentParser:
         _add_sampler(cmd, "costmap sampler")
         cmd.set_defaults(handler=handler)
         if name == "resolve":
-            cmd.add_argument("--n", type=_positive_int, default=1, help="number of solutions")
+            cmd.add_argument("--n", type=positive_int, default=1, help="number of solutions")
             cmd.add_argument("--json", action="store_true", help="print the result as JSON")
         else:
             cmd.add_argument(
@@ -432,7 +417,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--port", type=_port, default=8080, help="TCP port (0: a free one; taken: the next free)"
     )
     view.add_argument("--host", default="127.0.0.1", help="interface to listen on")
-    view.add_argument("--n", type=_positive_int, default=10, help="solutions to show")
+    view.add_argument("--n", type=positive_int, default=10, help="solutions to show")
     view.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     view.add_argument(
         "--seconds", type=_positive_float, help="serve this long, then exit (default: until Ctrl-C)"
@@ -452,9 +437,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=("pr2", "tiago"),
         help="the robot in the built-in kitchen, not with --scene (default: pr2)",
     )
-    ts.add_argument(
-        "--sets", type=_positive_int, default=4, help="number of place settings, 1 to 8"
-    )
+    ts.add_argument("--sets", type=positive_int, default=4, help="number of place settings, 1 to 8")
     ts.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     _add_sampler(ts, "costmap sampler of every designator")
     ts.add_argument("--clutter", type=int, default=0, help="objects put on the table first")

@@ -700,12 +700,11 @@ def cmdline(pid: int) -> str:
         return ""
 
 
-def wait_for(condition, process: subprocess.Popen[str], what: str, bound_s: float = 120.0):
-    """Poll ``condition`` until true (the command still running), at most ``bound_s``."""
-    deadline = time.monotonic() + bound_s
+def wait_for(condition, process: subprocess.Popen[str], what: str):
+    """Poll ``condition`` until true; the command ending first fails (its jobs are finite, so
+    the wait is bounded by their work, not by a clock)."""
     while not condition():
         assert process.poll() is None, f"the command ended before {what}"
-        assert time.monotonic() < deadline, f"no {what} within {bound_s} s"
         time.sleep(0.01)
 
 

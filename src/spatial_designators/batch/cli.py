@@ -38,6 +38,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
+from ..text import positive_int
+
 if TYPE_CHECKING:
     from .run import JobResult
 
@@ -64,16 +66,6 @@ ran), 2 bad input (a JOBS line, a RESULTS file that is not one), 130 interrupted
 143 terminated (SIGTERM)."""
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return value
-
-
 def add_batch_command(
     subparsers: argparse._SubParsersAction[argparse.ArgumentParser],
     formatter_class: type[argparse.HelpFormatter],
@@ -95,7 +87,7 @@ def add_batch_command(
     )
     cmd.add_argument(
         "--workers",
-        type=_positive_int,
+        type=positive_int,
         help="worker processes (default: the CPUs this process may use, at most 4 per CPU; "
         "with --ray, the cluster's CPUs)",
     )

@@ -47,6 +47,7 @@ from pathlib import Path
 from typing import IO, Any, Literal, TypeAlias
 
 from ..errors import InvalidInputError
+from ..text import printable as _printable
 from .tasks import ArrangementTask, DesignatorTask, TableSettingTask, Task
 
 SceneKind: TypeAlias = Literal["builtin", "file", "inline"]
@@ -69,15 +70,8 @@ SHOWN_CHARS = 200
 
 
 def printable(text: object, limit: int = SHOWN_CHARS) -> str:
-    r"""``text`` for a message, control characters escaped (``\x1b``, ``\n``) and cut.
-
-    As the command line's ``printable`` (which the batch package does not import); longer than
-    ``limit`` characters, it is cut and ends with ``...``.
-    """
-    shown = "".join(
-        c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in str(text)
-    )
-    return shown if len(shown) <= limit else shown[: max(0, limit - 3)] + "..."
+    """``text`` for a message: control characters escaped, cut at ``limit`` characters."""
+    return _printable(text, limit)
 
 
 class JobLineError(InvalidInputError):

@@ -33,7 +33,7 @@ import signal
 import threading
 import time
 from collections import deque
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Generator, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -227,17 +227,29 @@ def process_replies(
     """Run ``jobs`` on ``workers`` spawned processes; yield ``(job, reply)`` as they finish."""
     pending = deque(jobs)
     while pending:
-        pool = _Pool(workers, native_output, max_worlds, JOBS_IN_FLIGHT_PER_WORKER * workers)
-        finished = False
-        try:
-            yield from pool.replies(pending)
-            finished = True
-        finally:
-            pool.close(interrupted=not finished)
-        if pool.suspects and not pool.started():
-            raise WorkerStartError
-        if pool.suspects:
-            yield from _one_at_a_time(pool.suspects, native_output, max_worlds)
+        in_flight = JOBS_IN_FLIGHT_PER_WORKER * workers
+        suspects = yield from _drain(pending, workers, in_flight, native_output, max_worlds)
+        if suspects:
+            yield from _one_at_a_time(suspects, native_output, max_worlds)
+
+
+def _drain(
+    pending: deque[Job], workers: int, in_flight: int, native_output: NativeOutput, max_worlds: int
+) -> Generator[tuple[Job, Reply], None, list[Job]]:
+    """Run ``pending`` on one pool until it is empty or a worker dies; return the suspects.
+
+    The suspects are the jobs that were in flight when a worker died (one of them killed it).
+    """
+    pool = _Pool(workers, native_output, max_worlds, in_flight)
+    finished = False
+    try:
+        yield from pool.replies(pending)
+        finished = True
+    finally:
+        pool.close(interrupted=not finished)
+    if pool.suspects and not pool.started():
+        raise WorkerStartError
+    return pool.suspects
 
 
 def _one_at_a_time(
@@ -246,14 +258,5 @@ def _one_at_a_time(
     """Run jobs one by one in one-worker pools: the one that kills its worker gets an error."""
     pending = deque(suspects)
     while pending:
-        pool = _Pool(1, native_output, max_worlds, 1)
-        finished = False
-        try:
-            yield from pool.replies(pending)
-            finished = True
-        finally:
-            pool.close(interrupted=not finished)
-        if pool.suspects and not pool.started():
-            raise WorkerStartError
-        for job in pool.suspects:
+        for job in (yield from _drain(pending, 1, 1, native_output, max_worlds)):
             yield job, Reply(Outcome([], CRASH_MESSAGE, {"error_type": WORKER_DIED}), 0.0)
